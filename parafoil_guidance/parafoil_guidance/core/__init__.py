@@ -1,0 +1,11 @@
+"""ROS-free guidance core (numpy + Clarabel): importable without rclpy."""
+from .atmosphere import density_kgpm3
+from .model import DescentModel
+from .problem import GuidanceProblem, ProblemError, Weights
+from .scp import Plan, ScpGuidance, ScpSettings
+from .wind_profile import WindProfile
+
+__all__ = [
+    "DescentModel", "GuidanceProblem", "Plan", "ProblemError", "ScpGuidance", "ScpSettings",
+    "Weights", "WindProfile", "density_kgpm3",
+]

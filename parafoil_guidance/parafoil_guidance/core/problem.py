@@ -1,0 +1,151 @@
+"""The guidance problem: current state, target, vehicle speeds, known wind, discretization.
+
+JSON layout (the `plan` command's --problem file), ENU metres, radians, heading CCW from east:
+{"initial": {"x","y","z","heading"}, "target": {"x","y","heading"}, "airspeed_mps", "sink_rate_mps",
+ "max_turn_rate_rps", "wind": {"altitude_m", "east_mps", "north_mps"}, "nodes" (40),
+ "final_altitude_m" (0), optional "weights": {"miss","heading","eps_h"}, "eps_h", "eps_u"}.
+"""
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .wind_profile import WindProfile
+
+
+class ProblemError(ValueError):
+    """Invalid guidance problem (bad or missing input)."""
+
+
+@dataclass(frozen=True)
+class Weights:
+    """Cost weights, alpha1 >> alpha2 >> 1 (paper Sec. 2.2); the smoothness term has weight 1.
+
+    miss: per metre of terminal miss; heading: per unit of ||u_N/v_N - e_f|| (about per radian);
+    eps_h: per m/s of speed slack in the second SCP phase. Values follow the public MATLAB
+    implementation's 100 / 10 ordering (REFERENCE_NOTES.md).
+    """
+
+    miss: float = 100.0
+    heading: float = 10.0
+    eps_h: float = 100.0
+
+
+@dataclass(frozen=True)
+class GuidanceProblem:
+    x_m: float
+    y_m: float
+    z_m: float
+    heading_rad: float
+    target_x_m: float
+    target_y_m: float
+    target_heading_rad: float | None
+    airspeed_mps: float
+    sink_rate_mps: float
+    max_turn_rate_rps: float
+    wind: WindProfile = field(default_factory=WindProfile.calm)
+    nodes: int = 40
+    final_altitude_m: float = 0.0
+    t0_s: float = 0.0
+    weights: Weights = field(default_factory=Weights)
+    eps_h_mps: float | None = None   # speed slack of SCP phase 1; default 0.05 * airspeed
+    eps_u_mps: float | None = None   # trust region; default 0.35 * airspeed
+
+    def __post_init__(self):
+        def finite(name, value):
+            if value is None or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ProblemError(f"{name} must be a finite number (got {value!r})")
+
+        for name in ("x_m", "y_m", "z_m", "heading_rad", "target_x_m", "target_y_m", "airspeed_mps",
+                     "sink_rate_mps", "max_turn_rate_rps", "final_altitude_m", "t0_s"):
+            finite(name, getattr(self, name))
+        if self.target_heading_rad is not None:
+            finite("target_heading_rad", self.target_heading_rad)
+        if self.airspeed_mps <= 0:
+            raise ProblemError("airspeed_mps must be positive")
+        if self.sink_rate_mps <= 0:
+            raise ProblemError("sink_rate_mps must be positive (sink rate is positive down)")
+        if self.max_turn_rate_rps <= 0:
+            raise ProblemError("max_turn_rate_rps must be positive")
+        if not isinstance(self.nodes, int) or self.nodes < 3:
+            raise ProblemError(f"nodes must be an integer >= 3 (got {self.nodes!r})")
+        if self.z_m <= self.final_altitude_m:
+            raise ProblemError(f"initial altitude {self.z_m} m must be above final altitude "
+                               f"{self.final_altitude_m} m")
+        if self.eps_h_mps is not None:
+            finite("eps_h_mps", self.eps_h_mps)
+            if self.eps_h_mps < 0 or self.eps_h_mps >= 0.5 * self.airspeed_mps:
+                raise ProblemError("eps_h must be in [0, airspeed/2)")
+        if self.eps_u_mps is not None:
+            finite("eps_u_mps", self.eps_u_mps)
+            if self.eps_u_mps <= 0:
+                raise ProblemError("eps_u must be positive")
+
+    @property
+    def trust_region_mps(self):
+        return self.eps_u_mps if self.eps_u_mps is not None else 0.35 * self.airspeed_mps
+
+    @property
+    def speed_slack_mps(self):
+        """Phase-1 eps_h. Larger converges in fewer iterations (the lower-bound half-plane and
+        the ||u|| <= v + eps_h disc bound each step to about 2 sqrt(v eps_h)); phase 2 removes it."""
+        return self.eps_h_mps if self.eps_h_mps is not None else 0.05 * self.airspeed_mps
+
+    @classmethod
+    def from_dict(cls, d):
+        """Parse the JSON layout above; raises ProblemError with a clear message."""
+        if not isinstance(d, dict):
+            raise ProblemError("problem must be a JSON object")
+
+        def get(obj, key, where):
+            if not isinstance(obj, dict) or key not in obj:
+                raise ProblemError(f"missing field '{where}{key}'")
+            return num(obj[key], where + key)
+
+        def num(v, name):
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise ProblemError(f"field '{name}' must be a finite number (got {v!r})")
+            return float(v)
+
+        ini, tgt = d.get("initial"), d.get("target")
+        if ini is None:
+            raise ProblemError("missing field 'initial'")
+        if tgt is None:
+            raise ProblemError("missing field 'target'")
+        for key in ("airspeed_mps", "sink_rate_mps", "max_turn_rate_rps"):
+            if key not in d:
+                raise ProblemError(f"missing field '{key}'")
+        final_alt = num(d.get("final_altitude_m", 0.0), "final_altitude_m")
+        if isinstance(tgt, dict) and "z" in tgt and abs(num(tgt["z"], "target.z") - final_alt) > 1e-6:
+            raise ProblemError(f"target.z = {tgt['z']} differs from final_altitude_m = {final_alt}")
+        wind_d = d.get("wind")
+        if wind_d is None:
+            wind = WindProfile.calm()
+        else:
+            try:
+                wind = WindProfile(np.asarray(wind_d["altitude_m"], dtype=float),
+                                   np.asarray(wind_d["east_mps"], dtype=float),
+                                   np.asarray(wind_d["north_mps"], dtype=float))
+            except KeyError as e:
+                raise ProblemError(f"missing field 'wind.{e.args[0]}'") from None
+            except (TypeError, ValueError) as e:
+                raise ProblemError(str(e)) from None
+        nodes = d.get("nodes", 40)
+        if isinstance(nodes, bool) or not isinstance(nodes, int):
+            raise ProblemError(f"field 'nodes' must be an integer (got {nodes!r})")
+        w = d.get("weights") or {}
+        weights = Weights(**{k: num(w[k], "weights." + k) for k in ("miss", "heading", "eps_h") if k in w})
+        target_heading = tgt.get("heading") if isinstance(tgt, dict) else None
+        return cls(
+            x_m=get(ini, "x", "initial."), y_m=get(ini, "y", "initial."), z_m=get(ini, "z", "initial."),
+            heading_rad=get(ini, "heading", "initial."),
+            target_x_m=get(tgt, "x", "target."), target_y_m=get(tgt, "y", "target."),
+            target_heading_rad=None if target_heading is None else num(target_heading, "target.heading"),
+            airspeed_mps=num(d["airspeed_mps"], "airspeed_mps"),
+            sink_rate_mps=num(d["sink_rate_mps"], "sink_rate_mps"),
+            max_turn_rate_rps=num(d["max_turn_rate_rps"], "max_turn_rate_rps"),
+            wind=wind, nodes=nodes, final_altitude_m=final_alt,
+            t0_s=num(d.get("t0_s", 0.0), "t0_s"), weights=weights,
+            eps_h_mps=None if d.get("eps_h") is None else num(d["eps_h"], "eps_h"),
+            eps_u_mps=None if d.get("eps_u") is None else num(d["eps_u"], "eps_u"),
+        )

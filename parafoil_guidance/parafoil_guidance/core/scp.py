@@ -1,0 +1,409 @@
+"""Two-phase successive convexification (paper Sec. 3) with Clarabel, built once per node count.
+
+Decision vector z = [u_1 .. u_M (2M), s_miss, s_head, eps_h], M = N - 1; u_0 is fixed by the
+current heading and positions are eliminated through the exact discretization
+
+    x_{k+1} = x_k + dt_k/2 (u_k + u_{k+1}) + W_k + d_k,
+
+where W_k is the wind integrated over the step along z(t) and d_k is a defect correction (below).
+Cones, in row order: nonnegative [linearized lower bound n_k . u_k >= v_k - eps_h (M rows),
+eps_h >= 0, eps_h <= eps_max]; SOC(3): terminal miss, terminal heading, speed upper bound
+||u_k|| <= v_k + eps_h (M), heading rate ||u_{k+1} - u_k|| <= rho_k (M), trust region (M).
+Only the lower-bound rows of A and the trust-region/defect entries of b change between
+iterations, so the solver is set up once and updated in place (Clarabel ``update``).
+
+Differences from the paper, all documented in README "Guidance":
+* heading term alpha2 ||u_N / v_N - e_f||: smallest at the desired heading (erratum), exact penalty;
+* heading-rate bound rho_k = 2 min(v_k, v_k+1) sin(psidot_max dt_k / 2): the chord of the turn
+  psidot_max dt_k on the speed circle (the paper's psidot_max dt_k vt_k is its small-angle form);
+* each iterate's feasible trajectory uses headings atan2(u_k) passed through the turn-rate
+  limiter (active only while ||u|| < v, i.e. in phase 1), so every iterate is feasible;
+* defect d_k = (air displacement of the feasible trajectory of the previous iterate) minus its
+  trapezoid: every iterate is flown at exactly v(z) along headings atan2(u_k) with the heading
+  linear in time between nodes, and at convergence the convex model equals that flight.
+"""
+import math
+import time
+from dataclasses import dataclass, field
+
+import clarabel
+import numpy as np
+from scipy import sparse
+
+from .model import DescentModel
+from .problem import GuidanceProblem
+
+
+def wrap_pi(a):
+    return (np.asarray(a) + np.pi) % (2.0 * np.pi) - np.pi
+
+
+@dataclass
+class ScpSettings:
+    max_iterations: int = 35
+    max_phase1_iterations: int = 28
+    time_budget_s: float = 1.0
+    rel_tol: float = 1e-3          # stop on relative cost change (paper Sec. 3.2) ...
+    abs_tol: float = 1e-2          # ... with an absolute floor (1e-2 = 0.1 mm of miss at alpha1 = 100)
+    fast_solver: bool = True       # equilibration/iterative refinement off; robust retry on failure
+
+
+@dataclass
+class Plan:
+    """Time-stamped reference; arrays over the N nodes. Heading is continuous (unwrapped)."""
+
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    z: np.ndarray
+    heading: np.ndarray
+    turn_rate: np.ndarray          # feedforward psi_dot, piecewise constant: [t_k, t_k+1)
+    airspeed: np.ndarray
+    iterations: int = 0
+    solve_time_s: float = 0.0
+    iteration_times_s: list = field(default_factory=list)
+    cost: float = float("nan")
+    terminal_miss_m: float = float("nan")
+    terminal_heading_error_rad: float = float("nan")
+    converged: bool = False
+    status: str = ""
+    target_x_m: float = 0.0
+    target_y_m: float = 0.0
+    target_heading_rad: float | None = None
+
+    def to_dict(self):
+        arr = {k: getattr(self, k).tolist() for k in ("t", "x", "y", "z", "heading", "turn_rate")}
+        arr.update(iterations=self.iterations, solve_time_s=self.solve_time_s,
+                   iteration_times_s=list(self.iteration_times_s), cost=self.cost,
+                   terminal_miss_m=self.terminal_miss_m,
+                   terminal_heading_error_rad=self.terminal_heading_error_rad,
+                   converged=self.converged, status=self.status)
+        return arr
+
+    def sample(self, t_s):
+        """Reference at time t (clamped to the plan): x, y, heading, turn rate."""
+        t = float(np.clip(t_s, self.t[0], self.t[-1]))
+        k = int(np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.t) - 2))
+        return (float(np.interp(t, self.t, self.x)), float(np.interp(t, self.t, self.y)),
+                float(np.interp(t, self.t, self.heading)), float(self.turn_rate[k]))
+
+
+class _Discretization:
+    """Per-plan data: node times, speeds, wind integrals, quadrature for feasible propagation."""
+
+    def __init__(self, problem: GuidanceProblem):
+        p = problem
+        self.model = DescentModel(p.z_m, p.airspeed_mps, p.sink_rate_mps, p.t0_s)
+        self.t = self.model.time_grid(p.final_altitude_m, p.nodes)
+        self.dt = np.diff(self.t)
+        self.z = self.model.altitude_at_time_m(self.t)
+        self.v = self.model.airspeed_mps(self.z)
+        tq, self.wq = self.model.step_quadrature(self.t)
+        zq = self.model.altitude_at_time_m(tq)
+        self.vq = self.model.airspeed_mps(zq)
+        self.vq_w = self.vq * self.wq
+        self.vt = self.vq_w.sum(axis=1) / self.dt
+        self.W = np.einsum("mq,mqc->mc", self.wq, p.wind(zq))
+        self.x0 = np.array([p.x_m, p.y_m])
+        self.target = np.array([p.target_x_m, p.target_y_m])
+        self.max_dpsi = p.max_turn_rate_rps * self.dt
+
+    def air_displacement(self, psi):
+        """Displacement through the air of each step flying at v(z(t)), heading linear in t."""
+        from .model import GL_NODES
+        dpsi = wrap_pi(np.diff(psi))
+        psq = psi[:-1, None] + dpsi[:, None] * GL_NODES[None, :]
+        return np.stack([(self.vq_w * np.cos(psq)).sum(1), (self.vq_w * np.sin(psq)).sum(1)], axis=1)
+
+    def propagate(self, psi):
+        disp = self.air_displacement(psi) + self.W
+        return np.vstack([self.x0, self.x0 + np.cumsum(disp, axis=0)])
+
+    def unit(self, psi):
+        return np.stack([np.cos(psi), np.sin(psi)], axis=-1)
+
+
+class _ConicStructure:
+    """Sparsity pattern and cones for N nodes; values are filled per plan / iteration."""
+
+    def __init__(self, nodes):
+        M = nodes - 1
+        self.M = M
+        self.n = 2 * M + 3
+        self.i_miss, self.i_head, self.i_eps = 2 * M, 2 * M + 1, 2 * M + 2
+        iu = np.arange(M) * 2  # column of u_k (x), k = 1..M
+        rows, cols, tags = [], [], []
+
+        def add(r, c, tag):
+            rows.append(r)
+            cols.append(c)
+            tags.append(tag)
+
+        # tags: ("lbx",k) ("lby",k) ("c",value) ("betax",k) ("betay",k) ("headx",) ("heady",)
+        for k in range(M):
+            add(k, iu[k], ("lbx", k))
+            add(k, iu[k] + 1, ("lby", k))
+            add(k, self.i_eps, ("c", -1.0))
+        add(M, self.i_eps, ("c", -1.0))
+        add(M + 1, self.i_eps, ("c", 1.0))
+        self.r_miss = M + 2
+        add(self.r_miss, self.i_miss, ("c", -1.0))
+        for k in range(M):
+            add(self.r_miss + 1, iu[k], ("beta", k))
+            add(self.r_miss + 2, iu[k] + 1, ("beta", k))
+        self.r_head = self.r_miss + 3
+        add(self.r_head, self.i_head, ("c", -1.0))
+        add(self.r_head + 1, iu[M - 1], ("head", 0))
+        add(self.r_head + 2, iu[M - 1] + 1, ("head", 0))
+        self.r_speed = self.r_head + 3
+        for k in range(M):
+            r = self.r_speed + 3 * k
+            add(r, self.i_eps, ("c", -1.0))
+            add(r + 1, iu[k], ("c", -1.0))
+            add(r + 2, iu[k] + 1, ("c", -1.0))
+        self.r_rate = self.r_speed + 3 * M
+        for j in range(M):
+            r = self.r_rate + 3 * j
+            add(r + 1, iu[j], ("c", -1.0))
+            add(r + 2, iu[j] + 1, ("c", -1.0))
+            if j >= 1:
+                add(r + 1, iu[j - 1], ("c", 1.0))
+                add(r + 2, iu[j - 1] + 1, ("c", 1.0))
+        self.r_tr = self.r_rate + 3 * M
+        for k in range(M):
+            r = self.r_tr + 3 * k
+            add(r + 1, iu[k], ("c", -1.0))
+            add(r + 2, iu[k] + 1, ("c", -1.0))
+        self.m = self.r_tr + 3 * M
+        rows, cols = np.array(rows), np.array(cols)
+        # CSC ordering permutation of the COO entries
+        ids = np.arange(1, len(rows) + 1, dtype=float)
+        csc = sparse.csc_matrix((ids, (rows, cols)), shape=(self.m, self.n))
+        self.A_perm = csc.data.astype(int) - 1
+        self.A_indices, self.A_indptr = csc.indices.copy(), csc.indptr.copy()
+        self.A_const = np.array([t[1] if t[0] == "c" else 0.0 for t in tags])
+        self.idx_lbx = np.array([i for i, t in enumerate(tags) if t[0] == "lbx"])
+        self.idx_lby = np.array([i for i, t in enumerate(tags) if t[0] == "lby"])
+        self.idx_beta = np.array([i for i, t in enumerate(tags) if t[0] == "beta"])
+        self.beta_k = np.array([t[1] for t in tags if t[0] == "beta"])
+        self.idx_head = np.array([i for i, t in enumerate(tags) if t[0] == "head"])
+        self.cones = [clarabel.NonnegativeConeT(M + 2)] + [clarabel.SecondOrderConeT(3)] * (2 + 3 * M)
+        # P: tridiagonal blocks over u (upper triangle)
+        prow, pcol = [], []
+        for k in range(M):
+            for d in range(2):
+                prow.append(2 * k + d)
+                pcol.append(2 * k + d)
+        for k in range(M - 1):
+            for d in range(2):
+                prow.append(2 * k + d)
+                pcol.append(2 * (k + 1) + d)
+        prow, pcol = np.array(prow), np.array(pcol)
+        ids = np.arange(1, len(prow) + 1, dtype=float)
+        pcsc = sparse.csc_matrix((ids, (prow, pcol)), shape=(self.n, self.n))
+        self.P_perm = pcsc.data.astype(int) - 1
+        self.P_indices, self.P_indptr = pcsc.indices.copy(), pcsc.indptr.copy()
+        self.nP_diag = 2 * M
+
+    def A(self, values):
+        return sparse.csc_matrix((values[self.A_perm], self.A_indices, self.A_indptr), shape=(self.m, self.n))
+
+    def P(self, values):
+        return sparse.csc_matrix((values[self.P_perm], self.P_indices, self.P_indptr), shape=(self.n, self.n))
+
+
+def _settings(fast):
+    s = clarabel.DefaultSettings()
+    s.verbose = False
+    s.presolve_enable = False            # required for in-place data updates
+    s.input_sparse_dropzeros = False
+    if fast:
+        # The SCP stops at a 1e-3 relative cost change: 1e-6 interior-point tolerances are ample.
+        s.equilibrate_enable = False
+        s.iterative_refinement_enable = False
+        s.tol_gap_abs = s.tol_gap_rel = s.tol_feas = 1e-6
+        s.tol_ktratio = 1e-5
+    return s
+
+
+class ScpGuidance:
+    """Reusable planner: keeps one Clarabel solver per node count and updates its data."""
+
+    def __init__(self, settings: ScpSettings | None = None):
+        self.settings = settings or ScpSettings()
+        self._structs = {}
+        self._solvers = {}
+
+    def _structure(self, nodes):
+        if nodes not in self._structs:
+            self._structs[nodes] = _ConicStructure(nodes)
+        return self._structs[nodes]
+
+    # ------------------------------------------------------------------ data
+    def _plan_data(self, problem, disc, cs):
+        M = cs.M
+        v, dt = disc.v, disc.dt
+        eps_max = problem.speed_slack_mps
+        c = v[:-1] ** 2 * v[1:] ** 2 / (disc.vt ** 6 * dt)          # smoothness weights (paper)
+        half = np.sin(np.minimum(disc.max_dpsi / 2.0, np.pi / 2.0))
+        rho = 2.0 * np.minimum(v[:-1], v[1:]) * half
+        beta = np.zeros(M + 1)
+        beta[:-1] += dt / 2.0
+        beta[1:] += dt / 2.0
+        pdiag = np.zeros((M, 2))
+        cdiag = c.copy()
+        cdiag_next = np.append(c[1:], 0.0)
+        pdiag[:] = (2.0 * (cdiag + cdiag_next))[:, None]
+        poff = np.repeat(-2.0 * c[1:], 2)
+        P_vals = np.concatenate([pdiag.ravel(), poff])
+        return dict(c=c, rho=rho, beta=beta, P_vals=P_vals, eps_max=eps_max)
+
+    def _A_values(self, cs, d, disc, nhat):
+        vals = cs.A_const.copy()
+        vals[cs.idx_lbx] = -nhat[:, 0]
+        vals[cs.idx_lby] = -nhat[:, 1]
+        vals[cs.idx_beta] = -d["beta"][1:][cs.beta_k]
+        vals[cs.idx_head] = -1.0 / disc.v[-1]
+        return vals
+
+    def _b(self, cs, problem, d, disc, u0, ubar, defect, e_f):
+        M = cs.M
+        b = np.zeros(cs.m)
+        b[:M] = -disc.v[1:]
+        b[M + 1] = d["eps_max"]
+        cvec = disc.x0 + disc.W.sum(0) + defect.sum(0) + d["beta"][0] * u0
+        b[cs.r_miss + 1:cs.r_miss + 3] = cvec - disc.target
+        b[cs.r_head + 1:cs.r_head + 3] = -e_f
+        b[cs.r_speed + 3 * np.arange(M)] = disc.v[1:]
+        b[cs.r_rate + 3 * np.arange(M)] = d["rho"]
+        b[cs.r_rate + 1:cs.r_rate + 3] = -u0
+        tr = cs.r_tr + 3 * np.arange(M)
+        b[tr] = problem.trust_region_mps
+        b[tr + 1] = -ubar[1:, 0]
+        b[tr + 2] = -ubar[1:, 1]
+        return b
+
+    # ------------------------------------------------------------- feasible
+    def _true_cost(self, problem, disc, d, psi, e_f):
+        pos = disc.propagate(psi)
+        miss = float(np.linalg.norm(pos[-1] - disc.target))
+        u = disc.v[:, None] * disc.unit(psi)
+        smooth = float(np.sum(d["c"] * np.sum(np.diff(u, axis=0) ** 2, axis=1)))
+        head = float(np.linalg.norm(disc.unit(psi[-1]) - e_f)) if problem.target_heading_rad is not None else 0.0
+        w = problem.weights
+        return w.miss * miss + w.heading * head + smooth, pos, miss
+
+    @staticmethod
+    def _rate_limited(psi_guess, psi0, max_dpsi):
+        psi = np.empty_like(psi_guess)
+        psi[0] = psi0
+        for k in range(len(psi) - 1):
+            psi[k + 1] = psi[k] + np.clip(wrap_pi(psi_guess[k + 1] - psi[k]), -max_dpsi[k], max_dpsi[k])
+        return psi
+
+    def initial_headings(self, problem, disc, warm_start: Plan | None):
+        n = problem.nodes
+        if warm_start is None or len(warm_start.t) < 2:
+            return np.full(n, problem.heading_rad)
+        guess = np.interp(disc.t, warm_start.t, warm_start.heading)
+        # keep the tail of the old plan shape if the new horizon is longer (hold last heading)
+        return self._rate_limited(guess, problem.heading_rad, disc.max_dpsi * 0.999)
+
+    # ------------------------------------------------------------------ solve
+    def solve(self, problem: GuidanceProblem, warm_start: Plan | None = None) -> Plan:
+        """Plan from the current state; never raises on numerical trouble (status says why)."""
+        t_start = time.perf_counter()
+        st = self.settings
+        disc = _Discretization(problem)
+        cs = self._structure(problem.nodes)
+        d = self._plan_data(problem, disc, cs)
+        psi_f = problem.target_heading_rad
+        e_f = np.array([math.cos(psi_f), math.sin(psi_f)]) if psi_f is not None else np.zeros(2)
+        w = problem.weights
+        alpha2 = w.heading if psi_f is not None else 0.0
+        u0 = disc.v[0] * np.array([math.cos(problem.heading_rad), math.sin(problem.heading_rad)])
+
+        psi = self.initial_headings(problem, disc, warm_start)
+        ubar = disc.v[:, None] * disc.unit(psi)
+        best_cost, best_pos, best_miss = self._true_cost(problem, disc, d, psi, e_f)
+        best_psi = psi.copy()
+
+        q = np.zeros(cs.n)
+        q[0:2] = -2.0 * d["c"][0] * u0
+        q[cs.i_miss], q[cs.i_head] = w.miss, alpha2
+        offset = float(d["c"][0] * u0 @ u0)
+        P = cs.P(d["P_vals"])
+        solver = None
+        phase, j_prev, iters, converged = 1, None, 0, False
+        status, iter_times = "max_iterations", []
+        for it in range(st.max_iterations):
+            if time.perf_counter() - t_start > st.time_budget_s:
+                status = "time_budget"
+                break
+            ti = time.perf_counter()
+            nhat = disc.unit(psi[1:])  # ubar / ||ubar|| (ubar is on the speed circle or inside it)
+            nrm = np.linalg.norm(ubar[1:], axis=1)
+            nhat = np.where(nrm[:, None] > 1e-9, ubar[1:] / np.maximum(nrm, 1e-9)[:, None], nhat)
+            defect = disc.air_displacement(psi) - 0.5 * disc.dt[:, None] * (ubar[:-1] + ubar[1:])
+            A_vals = self._A_values(cs, d, disc, nhat)
+            b = self._b(cs, problem, d, disc, u0, ubar, defect, e_f)
+            q[cs.i_eps] = w.eps_h if phase == 2 else 0.0
+            key = problem.nodes
+            sol, solver = self._solve_conic(key, cs, P, q, A_vals, b, solver)
+            iters += 1
+            if sol is None:
+                status = "solver_failure"
+                iter_times.append(time.perf_counter() - ti)
+                break
+            x = np.asarray(sol.x)
+            ubar = np.vstack([u0, x[:2 * cs.M].reshape(cs.M, 2)])
+            psi = self._rate_limited(np.arctan2(ubar[:, 1], ubar[:, 0]), problem.heading_rad, disc.max_dpsi)
+            j = float(sol.obj_val) + offset
+            cost, pos, miss = self._true_cost(problem, disc, d, psi, e_f)
+            if cost <= best_cost or phase == 2:
+                best_cost, best_pos, best_miss, best_psi = cost, pos, miss, psi.copy()
+            iter_times.append(time.perf_counter() - ti)
+            if j_prev is not None and abs(j - j_prev) <= st.rel_tol * abs(j_prev) + st.abs_tol:
+                if phase == 1:
+                    phase, j_prev = 2, None
+                    continue
+                converged, status = True, "converged"
+                break
+            j_prev = j
+            if phase == 1 and it + 1 >= st.max_phase1_iterations:
+                phase, j_prev = 2, None
+        return self._make_plan(problem, disc, best_psi, best_pos, best_cost, best_miss, iters,
+                               time.perf_counter() - t_start, iter_times, converged, status)
+
+    def _solve_conic(self, key, cs, P, q, A_vals, b, solver):
+        """Solve with the cached solver (update in place); retry once with robust settings."""
+        st = self.settings
+        for fast in ((True, False) if st.fast_solver else (False,)):
+            skey = (key, fast)
+            s = self._solvers.get(skey)
+            try:
+                if s is None:
+                    s = clarabel.DefaultSolver(P, q, cs.A(A_vals), b, cs.cones, _settings(fast))
+                    self._solvers[skey] = s
+                else:
+                    s.update(P=P.data, q=q, A=A_vals[cs.A_perm], b=b)
+                sol = s.solve()
+            except Exception:  # noqa: BLE001 - solver errors become a status, never a crash
+                self._solvers.pop(skey, None)
+                continue
+            if str(sol.status) in ("Solved", "AlmostSolved") and np.all(np.isfinite(sol.x)):
+                return sol, s
+        return None, solver
+
+    def _make_plan(self, problem, disc, psi, pos, cost, miss, iters, elapsed, iter_times, converged, status):
+        dpsi = np.diff(psi)
+        rate = dpsi / disc.dt
+        turn_rate = np.append(rate, rate[-1])
+        head_err = (abs(float(wrap_pi(psi[-1] - problem.target_heading_rad)))
+                    if problem.target_heading_rad is not None else float("nan"))
+        return Plan(t=disc.t.copy(), x=pos[:, 0].copy(), y=pos[:, 1].copy(), z=disc.z.copy(),
+                    heading=psi.copy(), turn_rate=turn_rate, airspeed=disc.v.copy(),
+                    iterations=iters, solve_time_s=elapsed, iteration_times_s=iter_times,
+                    cost=float(cost), terminal_miss_m=float(miss), terminal_heading_error_rad=head_err,
+                    converged=converged, status=status, target_x_m=problem.target_x_m,
+                    target_y_m=problem.target_y_m, target_heading_rad=problem.target_heading_rad)

@@ -1,0 +1,28 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>parafoil_sim</name>
+  <version>0.1.0</version>
+  <description>6-DOF parafoil-payload truth plant, atmosphere, Dryden wind, closed-loop runner, Monte-Carlo, MCAP recording and replay.</description>
+  <maintainer email="dev@parafoil-scp.invalid">parafoil-scp developers</maintainer>
+  <license>Apache-2.0</license>
+
+  <depend>rclpy</depend>
+  <depend>nav_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>trajectory_msgs</depend>
+  <depend>parafoil_guidance</depend>
+  <depend>parafoil_control</depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

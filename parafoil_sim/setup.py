@@ -1,0 +1,33 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = "parafoil_sim"
+
+setup(
+    name=package_name,
+    version="0.1.0",
+    packages=find_packages(exclude=["test", "benchmarks"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+        ("share/" + package_name + "/config", glob("config/*")),
+    ],
+    package_data={"": ["*.yaml"]},
+    install_requires=["setuptools"],
+    zip_safe=True,
+    description="6-DOF parafoil-payload truth plant, atmosphere, Dryden wind, closed-loop runner, Monte-Carlo, MCAP recording and replay.",
+    license="Apache-2.0",
+    tests_require=["pytest"],
+    entry_points={
+        "console_scripts": [
+            "sim_node = parafoil_sim.node:main",
+            "recorder = parafoil_sim.recorder:main",
+            "replay = parafoil_sim.replay:main",
+            "report = parafoil_sim.report:main",
+            "montecarlo = parafoil_sim.montecarlo:main",
+            "vehicle_tables = parafoil_sim.vehicle_tables:main",
+            "land = parafoil_sim.land:main",
+        ],
+    },
+)
