@@ -22,13 +22,15 @@ class Weights:
     """Cost weights, alpha1 >> alpha2 >> 1 (paper Sec. 2.2); the smoothness term has weight 1.
 
     miss: per metre of terminal miss; heading: per unit of ||u_N/v_N - e_f|| (about per radian);
-    eps_h: per m/s of speed slack in the second SCP phase. Values follow the public MATLAB
-    implementation's 100 / 10 ordering (REFERENCE_NOTES.md).
+    eps_h: per m/s of speed slack in the second SCP phase; default (None) 2 * miss * horizon_s,
+    which exceeds the most a m/s of slack can buy in terminal miss (horizon_s metres), so the
+    slack is always driven out. miss/heading follow the public MATLAB implementation's 100 / 10
+    (REFERENCE_NOTES.md).
     """
 
     miss: float = 100.0
     heading: float = 10.0
-    eps_h: float = 100.0
+    eps_h: float | None = None
 
 
 @dataclass(frozen=True)

@@ -332,6 +332,7 @@ class ScpGuidance:
         q[0:2] = -2.0 * d["c"][0] * u0
         q[cs.i_miss], q[cs.i_head] = w.miss, alpha2
         offset = float(d["c"][0] * u0 @ u0)
+        alpha5 = w.eps_h if w.eps_h is not None else 2.0 * w.miss * (disc.t[-1] - disc.t[0])
         P = cs.P(d["P_vals"])
         solver = None
         phase, j_prev, iters, converged = 1, None, 0, False
@@ -347,7 +348,7 @@ class ScpGuidance:
             defect = disc.air_displacement(psi) - 0.5 * disc.dt[:, None] * (ubar[:-1] + ubar[1:])
             A_vals = self._A_values(cs, d, disc, nhat)
             b = self._b(cs, problem, d, disc, u0, ubar, defect, e_f)
-            q[cs.i_eps] = w.eps_h if phase == 2 else 0.0
+            q[cs.i_eps] = alpha5 if phase == 2 else 0.0
             key = problem.nodes
             sol, solver = self._solve_conic(key, cs, P, q, A_vals, b, solver)
             iters += 1

@@ -1,0 +1,148 @@
+"""SCP guidance: constraints, independent re-propagation, reachability, graceful minimum miss."""
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from scipy.integrate import solve_ivp
+
+from parafoil_guidance.core import DescentModel, GuidanceProblem, ScpGuidance, WindProfile
+from parafoil_guidance.core.cases import random_problem
+
+PLANNER = ScpGuidance()
+
+
+def repropagate(problem, plan):
+    """Fine RK integration of heading (piecewise-constant turn rate) + wind, altitude by its ODE."""
+    m = DescentModel(problem.z_m, problem.airspeed_mps, problem.sink_rate_mps, problem.t0_s)
+
+    def rhs(t, s):
+        x, y, psi, z = s
+        k = min(max(np.searchsorted(plan.t, t, side="right") - 1, 0), len(plan.t) - 2)
+        w = problem.wind(z)
+        v = m.airspeed_mps(z)
+        return [v * math.cos(psi) + w[0], v * math.sin(psi) + w[1], plan.turn_rate[k], -m.sink_rate_mps(z)]
+
+    sol = solve_ivp(rhs, (plan.t[0], plan.t[-1]), [problem.x_m, problem.y_m, problem.heading_rad, problem.z_m],
+                    t_eval=plan.t, rtol=1e-9, atol=1e-6, max_step=0.25)
+    return sol.y
+
+
+def check_plan(problem, plan):
+    assert np.all(np.isfinite(plan.x)) and np.all(np.isfinite(plan.turn_rate))
+    # turn-rate bound at every node
+    assert np.all(np.abs(plan.turn_rate) <= problem.max_turn_rate_rps * (1 + 1e-9))
+    # initial state fixed
+    assert plan.x[0] == pytest.approx(problem.x_m) and plan.heading[0] == pytest.approx(problem.heading_rad)
+    # independent re-propagation ends within 0.5 % of the flown distance
+    y = repropagate(problem, plan)
+    flown = float(np.sum(np.hypot(np.diff(y[0]), np.diff(y[1]))))
+    end_err = math.hypot(y[0, -1] - plan.x[-1], y[1, -1] - plan.y[-1])
+    assert end_err <= 0.005 * flown, (end_err, flown)
+    assert abs(y[3, -1] - problem.final_altitude_m) < 1e-3
+    return y
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2 ** 31 - 1))
+def test_random_problems_respect_constraints(seed):
+    problem = random_problem(np.random.default_rng(seed))
+    plan = PLANNER.solve(problem)
+    check_plan(problem, plan)
+    assert plan.iterations <= 35
+    # speed magnitude: the flown speed is v(z) exactly; ||u|| within eps_h is enforced in the
+    # conic problem and checked in test_speed_slack_is_removed.
+
+
+def test_speed_slack_is_removed():
+    """Phase 2 penalises eps_h: the last conic solution has ||u_k|| within eps_h of v(z_k)."""
+    from parafoil_guidance.core import scp
+
+    captured = {}
+    orig = scp.ScpGuidance._solve_conic
+
+    def spy(self, *a):
+        sol, s = orig(self, *a)
+        if sol is not None:
+            captured["x"] = np.array(sol.x)
+        return sol, s
+
+    scp.ScpGuidance._solve_conic = spy
+    try:
+        for seed in range(5):
+            problem = random_problem(np.random.default_rng(100 + seed))
+            plan = ScpGuidance().solve(problem)
+            x = captured["x"]
+            M = problem.nodes - 1
+            u = x[:2 * M].reshape(M, 2)
+            eps = x[-1]
+            speed = np.linalg.norm(u, axis=1)
+            assert np.all(np.abs(speed - plan.airspeed[1:]) <= eps + problem.speed_slack_mps * 1e-3 + 1e-6)
+            if plan.converged:
+                assert eps <= 1e-3 * problem.speed_slack_mps + 1e-6
+    finally:
+        scp.ScpGuidance._solve_conic = orig
+
+
+def reachable_problem(rng):
+    """Targets well inside the reachable set: distance <= 45 % of the still-air glide distance."""
+    z0 = rng.uniform(400, 1500)
+    m = DescentModel(z0, 18.5, 7.9)
+    reach = 18.5 * float(m.time_at_altitude_s(0.0))
+    wspd = rng.uniform(0, 5)
+    d = rng.uniform(0.15, 0.45) * reach
+    b = rng.uniform(-np.pi, np.pi)
+    wdir = rng.uniform(-np.pi, np.pi)
+    return GuidanceProblem(x_m=d * math.cos(b), y_m=d * math.sin(b), z_m=z0, heading_rad=rng.uniform(-np.pi, np.pi),
+                           target_x_m=0, target_y_m=0, target_heading_rad=wdir + np.pi, airspeed_mps=18.5,
+                           sink_rate_mps=7.9, max_turn_rate_rps=0.2187,
+                           wind=WindProfile.constant(wspd * math.cos(wdir), wspd * math.sin(wdir)))
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_reachable_targets_are_reached(seed):
+    problem = reachable_problem(np.random.default_rng(seed))
+    plan = PLANNER.solve(problem)
+    check_plan(problem, plan)
+    assert plan.terminal_miss_m < 1.0
+    assert math.degrees(plan.terminal_heading_error_rad) < 2.0
+
+
+def test_far_upwind_target_gives_minimum_miss_plan():
+    # 6 km upwind of a 600 m drop into an 8 m/s headwind: unreachable. Best achievable is flying
+    # straight into the wind: ground distance = (v - w) * tf along the wind line.
+    problem = GuidanceProblem(x_m=0, y_m=0, z_m=600, heading_rad=math.pi / 2, target_x_m=6000, target_y_m=0,
+                              target_heading_rad=None, airspeed_mps=18.5, sink_rate_mps=7.9,
+                              max_turn_rate_rps=0.2187, wind=WindProfile.constant(-8.0, 0.0))
+    plan = PLANNER.solve(problem)
+    check_plan(problem, plan)
+    # Reference (time-optimal in the along-wind distance): turn east at the maximum rate, then
+    # fly straight into the wind, integrated finely here.
+    m = DescentModel(600, 18.5, 7.9)
+    t = np.linspace(0, float(m.time_at_altitude_s(0.0)), 20001)
+    v = m.airspeed_mps(m.altitude_at_time_m(t))
+    psi = np.maximum(math.pi / 2 - 0.2187 * t, 0.0)
+    best_x = np.trapezoid(v * np.cos(psi) - 8.0, t)
+    assert plan.status in ("converged", "max_iterations", "time_budget")
+    assert plan.terminal_miss_m == pytest.approx(6000 - plan.x[-1], rel=1e-3, abs=1.0)
+    assert 6000 - plan.terminal_miss_m > 0.995 * best_x
+
+
+def test_warm_start_replan_is_fast_and_consistent():
+    rng = np.random.default_rng(7)
+    problem = reachable_problem(rng)
+    plan = PLANNER.solve(problem)
+    # replan 2 s later from the plan's own state: warm start should converge in few iterations
+    x, y, psi, _ = plan.sample(2.0)
+    z = float(np.interp(2.0, plan.t, plan.z))
+    m = DescentModel(problem.z_m, problem.airspeed_mps, problem.sink_rate_mps)
+    p2 = GuidanceProblem(x_m=x, y_m=y, z_m=z, heading_rad=psi, target_x_m=0, target_y_m=0,
+                         target_heading_rad=problem.target_heading_rad, airspeed_mps=float(m.airspeed_mps(z)),
+                         sink_rate_mps=float(m.sink_rate_mps(z)), max_turn_rate_rps=problem.max_turn_rate_rps,
+                         wind=problem.wind, t0_s=2.0)
+    warm = PLANNER.solve(p2, warm_start=plan)
+    cold = PLANNER.solve(p2)
+    check_plan(p2, warm)
+    assert warm.terminal_miss_m < 1.0
+    assert warm.iterations < cold.iterations
