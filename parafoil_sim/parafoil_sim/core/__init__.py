@@ -1,0 +1,1 @@
+"""ROS-free simulation core: importable without rclpy."""

@@ -1,0 +1,190 @@
+"""Truth simulator: 6-DOF plant + actuators + ISA atmosphere + wind field + navigation output.
+
+API (ROS-free): ``sim = Simulator(config); nav = sim.reset(); nav = sim.step(left, right, dt)``.
+Commands are normalised brake deflections (0..1, saturated here); the truth integrates with RK4
+at ``truth_rate_hz``; ``sim.touchdown`` is set (interpolated to z = 0) when the ground is hit.
+"""
+import math
+from collections import deque
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .dynamics.sixdof import SixDofModel, euler_from_quat, quat_from_euler, rotation_matrix
+from .environment import atmosphere
+from .environment.wind import TurbulenceSettings, WindField
+
+
+@dataclass
+class NavState:
+    """Navigation output, ENU world frame (REP-103), SI. heading: CCW from east (yaw)."""
+
+    t: float
+    position_m: np.ndarray
+    velocity_mps: np.ndarray
+    heading_rad: float
+    yaw_rate_rps: float
+    roll_rad: float = 0.0
+    pitch_rad: float = 0.0
+    valid: bool = True
+
+
+@dataclass
+class Touchdown:
+    t: float
+    position_m: np.ndarray
+    velocity_mps: np.ndarray
+    heading_rad: float
+
+
+@dataclass
+class NavNoise:
+    position_std_m: float = 0.0
+    velocity_std_mps: float = 0.0
+    heading_std_rad: float = 0.0
+    latency_s: float = 0.0
+
+
+@dataclass
+class InitialState:
+    x_m: float = 0.0
+    y_m: float = 0.0
+    z_m: float = 1000.0
+    heading_rad: float = 0.0
+
+
+@dataclass
+class SimConfig:
+    vehicle: object = None
+    wind_profile: object = None            # parafoil_guidance WindProfile (steady part)
+    turbulence: TurbulenceSettings = field(default_factory=TurbulenceSettings)
+    initial: InitialState = field(default_factory=InitialState)
+    nav_noise: NavNoise = field(default_factory=NavNoise)
+    truth_rate_hz: float = 100.0
+    wind_rate_hz: float = 20.0   # gust filters are discretized exactly: any step keeps their statistics
+    seed: int = 0
+
+
+def enu_to_ned(v):
+    """ENU -> NED as Python floats (numpy scalars are ~3x slower in the RK4 hot path)."""
+    return (float(v[1]), float(v[0]), -float(v[2]))
+
+
+class Simulator:
+    def __init__(self, config: SimConfig):
+        from parafoil_guidance.core import WindProfile
+
+        from .vehicle import load_vehicle
+
+        self.cfg = config
+        self.vehicle = config.vehicle or load_vehicle("snowflake")
+        self.model = SixDofModel(self.vehicle)
+        self.wind = WindField(config.wind_profile or WindProfile.calm(), config.turbulence, seed=config.seed)
+        self.dt = 1.0 / config.truth_rate_hz
+        self._wind_every = max(1, int(round(config.truth_rate_hz / config.wind_rate_hz)))
+        self.rng = np.random.default_rng(config.seed + 7919)
+        self.reset()
+
+    def reset(self):
+        ini = self.cfg.initial
+        yaw_ned = math.pi / 2 - ini.heading_rad
+        # start near trim: airspeed ~ the published/approximate trim, body pitched like trim
+        trim = self.vehicle.published_trim_airspeed_mps or 7.5 * math.sqrt(
+            (self.vehicle.mass_kg / self.vehicle.area_m2) / 2.4)
+        self.state = [ini.y_m, ini.x_m, -ini.z_m, trim * 0.9, 0.0, trim * 0.4,
+                      *quat_from_euler(0.0, 0.0, yaw_ned), 0.0, 0.0, 0.0]
+        self.state = [float(x) for x in self.state]
+        self.t = 0.0
+        self.brakes = [0.0, 0.0]     # actual (after lag/rate limit/saturation)
+        self.command = [0.0, 0.0]
+        self.touchdown = None
+        self._nav_queue = deque()
+        self._wind_now = self.wind.current(ini.z_m)
+        self._wind_ned = enu_to_ned(self._wind_now)
+        self._steps = 0
+        return self.nav()
+
+    # ------------------------------------------------------------------ truth
+    def truth(self):
+        s = self.state
+        R = rotation_matrix(*s[6:10])
+        v_ned = R @ np.array(s[3:6])
+        roll, pitch, yaw = euler_from_quat(*s[6:10])
+        return dict(position_m=np.array([s[1], s[0], -s[2]]), velocity_mps=np.array([v_ned[1], v_ned[0], -v_ned[2]]),
+                    heading_rad=math.pi / 2 - yaw, roll_rad=roll, pitch_rad=pitch, yaw_rate_rps=-s[12],
+                    wind_mps=np.array(self._wind_now))
+
+    def airspeed_mps(self):
+        tr = self.truth()
+        return float(np.linalg.norm(tr["velocity_mps"] - tr["wind_mps"]))
+
+    def _actuators(self, dt):
+        vp = self.vehicle
+        a = 1.0 - math.exp(-dt / vp.actuator_time_constant_s)
+        lim = vp.actuator_rate_limit_per_s * dt
+        for i in range(2):
+            cmd = min(max(self.command[i], 0.0), 1.0)            # saturation
+            d = (cmd - self.brakes[i]) * a
+            self.brakes[i] += min(max(d, -lim), lim)             # rate limit
+
+    def step(self, left, right, duration_s):
+        """Hold the commands for duration_s (integer number of truth steps); returns nav."""
+        if not (math.isfinite(left) and math.isfinite(right)):
+            left, right = self.command            # a NaN command is ignored (hold last)
+        self.command = [float(left), float(right)]
+        n = max(1, int(round(duration_s / self.dt)))
+        for _ in range(n):
+            if self.touchdown is not None:
+                break
+            self._substep()
+        return self.nav()
+
+    def _substep(self):
+        dt = self.dt
+        s = self.state
+        h = -s[2]
+        self._actuators(dt)
+        bl, br = self.brakes
+        da, ds = br - bl, 0.5 * (bl + br)
+        if self._steps % self._wind_every == 0:
+            speed = math.sqrt(s[3] ** 2 + s[4] ** 2 + s[5] ** 2)  # ~airspeed scale for the gust filters
+            self._wind_now = self.wind.step(dt * self._wind_every, h, speed, self.truth_track())
+            self._wind_ned = enu_to_ned(self._wind_now)
+            self._rho = float(atmosphere.density_kgpm3(h))
+        self._steps += 1
+        new = self.model.rk4(s, dt, self._wind_ned, self._rho, da, ds)
+        if -new[2] <= 0.0:
+            f = h / (h - (-new[2]))  # fraction of the step to z = 0
+            interp = [a + f * (b - a) for a, b in zip(s, new)]
+            self.state = interp
+            self.t += f * dt
+            tr = self.truth()
+            self.touchdown = Touchdown(self.t, tr["position_m"], tr["velocity_mps"], tr["heading_rad"])
+            return
+        self.state = new
+        self.t += dt
+
+    def truth_track(self):
+        qw, qx, qy, qz = self.state[6:10]
+        return math.pi / 2 - math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
+
+    # -------------------------------------------------------------- navigation
+    def nav(self):
+        tr = self.truth()
+        nz = self.cfg.nav_noise
+        pos = tr["position_m"].copy()
+        vel = tr["velocity_mps"].copy()
+        hdg = tr["heading_rad"]
+        if nz.position_std_m > 0:
+            pos += self.rng.normal(0.0, nz.position_std_m, 3)
+        if nz.velocity_std_mps > 0:
+            vel += self.rng.normal(0.0, nz.velocity_std_mps, 3)
+        if nz.heading_std_rad > 0:
+            hdg += self.rng.normal(0.0, nz.heading_std_rad)
+        sample = NavState(self.t, pos, vel, hdg, tr["yaw_rate_rps"], tr["roll_rad"], tr["pitch_rad"])
+        if nz.latency_s <= 0:
+            return sample
+        self._nav_queue.append(sample)
+        while len(self._nav_queue) > 1 and self._nav_queue[1].t <= self.t - nz.latency_s:
+            self._nav_queue.popleft()
+        return self._nav_queue[0]
