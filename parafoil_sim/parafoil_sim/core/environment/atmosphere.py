@@ -11,6 +11,7 @@ P0_PA = 101325.0         # sea-level pressure, US-1976
 LAPSE_KPM = -0.0065      # troposphere lapse rate, US-1976
 G0_MPS2 = 9.80665        # standard gravity, US-1976
 R_AIR_JPKGK = 287.05287  # R*/M0 = 8314.32 / 28.9644, US-1976
+R_EARTH_M = 6356766.0    # effective Earth radius for geopotential altitude, US-1976
 _EXP = -G0_MPS2 / (R_AIR_JPKGK * LAPSE_KPM)  # 5.25588
 
 
@@ -22,9 +23,13 @@ def pressure_pa(h_m):
     return P0_PA * (temperature_k(h_m) / T0_K) ** _EXP
 
 
-def density_kgpm3(h_m):
-    """Density at geopotential altitude h (m), 0 <= h <= 11 km (clamped to that range)."""
-    h = min(max(h_m, -500.0), 11000.0)
+def geopotential_m(z_m):
+    return R_EARTH_M * z_m / (R_EARTH_M + z_m)
+
+
+def density_kgpm3(z_m):
+    """Density at geometric altitude z (m), valid -0.5..11 km (clamped to that range)."""
+    h = geopotential_m(min(max(z_m, -500.0), 11000.0))
     t = temperature_k(h)
     return P0_PA * (t / T0_K) ** _EXP / (R_AIR_JPKGK * t)
 

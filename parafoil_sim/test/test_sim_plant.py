@@ -1,0 +1,129 @@
+"""Truth plant against independent expectations: published trim, physics invariants, ISA table."""
+import math
+
+import numpy as np
+import pytest
+
+from parafoil_sim.core.dynamics.sixdof import SixDofModel, quat_from_euler, rotation_matrix
+from parafoil_sim.core.environment import atmosphere
+from parafoil_sim.core.simulator import InitialState, SimConfig, Simulator
+from parafoil_sim.core.environment.wind import TurbulenceSettings
+from parafoil_sim.core.vehicle import load_vehicle
+from parafoil_sim.core.vehicle.parameters import VehicleError, parse_vehicle
+
+
+def steady(vehicle="snowflake", left=0.0, right=0.0, seconds=40.0):
+    sim = Simulator(SimConfig(vehicle=load_vehicle(vehicle), turbulence=TurbulenceSettings(level="none"),
+                              initial=InitialState(z_m=3000.0)))
+    sim.step(left, right, seconds)
+    tr = sim.truth()
+    v = tr["velocity_mps"]
+    return sim, math.hypot(v[0], v[1]), -v[2], tr
+
+
+def test_trim_glide_matches_published_snowflake():
+    sim, horiz, sink, tr = steady()
+    airspeed = math.hypot(horiz, sink)
+    # Yakimenko 2015 Table 5.3: ~7.3 m/s (sea level): compare the equivalent airspeed
+    eas = airspeed * math.sqrt(atmosphere.density_kgpm3(tr["position_m"][2]) / 1.225)
+    assert eas == pytest.approx(7.3, rel=0.10)
+    # glide ratio = L/D of the coefficient polar at the simulated trim angle of attack
+    vp = sim.vehicle
+    a = vp.aero
+    gamma = math.atan2(sink, horiz)
+    alpha = tr["pitch_rad"] + gamma + vp.rigging_angle_rad
+    ld = (a["CL0"] + a["CLa"] * alpha) / (a["CD0"] + a["CDa2"] * alpha ** 2)
+    assert horiz / sink == pytest.approx(ld, rel=0.10)
+    # the heavy set: same coefficients, so the same glide ratio, speed ~ sqrt(wing loading)
+    _, h2, s2, _ = steady("heavy")
+    assert h2 / s2 == pytest.approx(horiz / sink, rel=0.10)
+    expect = airspeed * math.sqrt((1555.0 / 100.0) / (2.4 / 1.0))
+    assert math.hypot(h2, s2) == pytest.approx(expect, rel=0.10)
+
+
+def test_turn_rate_monotone_and_saturates():
+    rates = []
+    for da in (0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.5):
+        sim, *_ = steady(right=da, seconds=30.0)
+        rates.append(-sim.truth()["yaw_rate_rps"])  # right brake: clockwise (heading decreases)
+    assert rates[0] == pytest.approx(0.0, abs=1e-3)
+    assert all(b > a for a, b in zip(rates[:-2], rates[1:-1]))
+    assert rates[-1] == pytest.approx(rates[-2], abs=1e-6)  # command above 1 saturates
+
+
+def test_free_fall_closed_form():
+    vp = load_vehicle("snowflake")
+    m = SixDofModel(vp, aero_enabled=False, apparent_mass_enabled=False)
+    s = [0.0, 0.0, -1000.0, 3.0, 0.0, 0.0, *quat_from_euler(0.0, 0.0, 0.0), 0.0, 0.0, 0.0]
+    for _ in range(500):
+        s = m.rk4(s, 0.01, (0.0, 0.0, 0.0), 1.2, 0.0, 0.0)
+    t = 5.0
+    assert s[2] == pytest.approx(-1000.0 + 0.5 * 9.80665 * t * t, abs=1e-6)
+    assert s[0] == pytest.approx(3.0 * t, abs=1e-9)
+    assert s[5] == pytest.approx(9.80665 * t, abs=1e-9)
+
+
+def test_torque_free_motion_conserves_energy_and_momentum():
+    vp = load_vehicle("snowflake")
+    m = SixDofModel(vp, aero_enabled=False, gravity_enabled=False)  # apparent mass kept (Kirchhoff)
+    s = [0.0, 0.0, 0.0, 2.0, 0.3, -0.5, *quat_from_euler(0.1, 0.2, 0.3), 0.8, -0.4, 1.1]
+
+    def inertial(s):
+        P = m.momenta(s)
+        R = rotation_matrix(*s[6:10])
+        Pi, Hi = R @ P[:3], R @ P[3:]
+        return Pi, Hi + np.cross(np.array(s[0:3]), Pi)
+
+    e0, (P0, H0) = m.kinetic_energy(s), inertial(s)
+    for _ in range(2000):
+        s = m.rk4(s, 0.005, (0.0, 0.0, 0.0), 1.2, 0.0, 0.0)
+    P1, H1 = inertial(s)
+    assert m.kinetic_energy(s) == pytest.approx(e0, rel=1e-6)
+    assert np.allclose(P1, P0, rtol=0, atol=1e-6 * np.linalg.norm(P0))
+    assert np.allclose(H1, H0, rtol=0, atol=1e-6 * np.linalg.norm(H0))
+
+
+@pytest.mark.parametrize("h,rho", [(0.0, 1.2250), (500.0, 1.1673), (1000.0, 1.1117), (2000.0, 1.0066),
+                                   (5000.0, 0.73643)])
+def test_isa_density_table(h, rho):
+    # U.S. Standard Atmosphere 1976, tabulated densities
+    assert atmosphere.density_kgpm3(h) == pytest.approx(rho, rel=2e-4)
+
+
+def test_identical_seeds_identical_runs():
+    def run(seed):
+        from parafoil_sim.core.environment.wind import power_law_profile
+        sim = Simulator(SimConfig(wind_profile=power_law_profile(4.0, 1.0), seed=seed,
+                                  initial=InitialState(z_m=200.0)))
+        out = [sim.step(0.1, 0.3, 0.5).position_m for _ in range(40)]
+        return np.array(out)
+
+    assert np.array_equal(run(3), run(3))
+    assert not np.array_equal(run(3), run(4))
+
+
+def test_touchdown_is_interpolated_to_ground():
+    sim = Simulator(SimConfig(initial=InitialState(z_m=30.0), turbulence=TurbulenceSettings(level="none")))
+    while sim.touchdown is None:
+        sim.step(0.0, 0.0, 0.1)
+    td = sim.touchdown
+    assert abs(td.position_m[2]) < 1e-9
+    assert td.velocity_mps[2] < 0
+    assert sim.t == pytest.approx(td.t)
+
+
+def test_vehicle_validation_errors():
+    import copy
+
+    import yaml
+    from parafoil_sim.core.vehicle.parameters import DATA_DIR
+    base = yaml.safe_load(open(f"{DATA_DIR}/snowflake.yaml"))
+    for mutate, msg in [(lambda d: d.pop("mass_kg"), "missing 'mass_kg'"),
+                        (lambda d: d.update(mass_kg=-1.0), "must be > 0"),
+                        (lambda d: d.update(area_m2=float("nan")), "finite"),
+                        (lambda d: d["aero"].pop("Cnr"), "missing 'Cnr'"),
+                        (lambda d: d.update(inertia_kgm2=[[1, 0, 0], [0, -1, 0], [0, 0, 1]]), "positive definite")]:
+        d = copy.deepcopy(base)
+        mutate(d)
+        with pytest.raises(VehicleError, match=msg):
+            parse_vehicle(d)

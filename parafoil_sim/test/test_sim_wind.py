@@ -1,0 +1,41 @@
+"""Dryden turbulence: MIL-F-8785C scales, stationary std, autocorrelation vs transfer function."""
+import math
+
+import numpy as np
+import pytest
+
+from parafoil_sim.core.environment.wind import FT, KT, DrydenBand, dryden_scales
+
+
+@pytest.mark.parametrize("h,su,lu", [(50.0, 1.230, 202.0), (100.0, 1.065, 263.0), (300.0, 0.776, 305.0)])
+def test_mil_f_8785c_worked_values(h, su, lu):
+    s_u, s_w, l_u, l_w = dryden_scales(h, 15.0 * KT)           # light turbulence, W20 = 15 kt
+    assert s_w == pytest.approx(0.772, abs=2e-3)
+    assert s_u == pytest.approx(su, abs=3e-3)
+    assert l_u == pytest.approx(lu, rel=5e-3)
+    assert l_w == pytest.approx(min(h / FT, 1000.0) * FT, rel=1e-9)
+
+
+@pytest.mark.parametrize("dt,V", [(0.1, 7.0), (0.01, 70.0)])
+def test_std_and_autocorrelation_match_transfer_function(dt, V):
+    # V only sets the time scale L/V: both cases have 4000 correlation times of record, with
+    # V dt / L differing 100x (the discretization must hold for any step)
+    rng = np.random.default_rng(42)
+    band = DrydenBand(rng)
+    h, w20 = 100.0, 15.0 * KT
+    su, sw, lu, lw = dryden_scales(h, w20)
+    n = int(4000 * lu / V / dt)
+    out = np.array([band.step(dt, h, V, w20) for _ in range(n)])
+    # stationary std within 10 % of sigma (u, v: sigma_u; w: sigma_w)
+    assert out[:, 0].std() == pytest.approx(su, rel=0.10)
+    assert out[:, 1].std() == pytest.approx(su, rel=0.10)
+    assert out[:, 2].std() == pytest.approx(sw, rel=0.10)
+    # autocorrelation vs the transfer functions' closed forms:
+    # u: exp(-V tau / L); v: (1 - V tau / (2 L)) exp(-V tau / L)
+    for lag_s in (0.5 * lu / V, lu / V, 2 * lu / V):
+        k = int(round(lag_s / dt))
+        x = k * dt * V / lu
+        ru = np.corrcoef(out[:-k, 0], out[k:, 0])[0, 1]
+        rv = np.corrcoef(out[:-k, 1], out[k:, 1])[0, 1]
+        assert ru == pytest.approx(math.exp(-x), abs=0.05)
+        assert rv == pytest.approx((1 - x / 2) * math.exp(-x), abs=0.05)
