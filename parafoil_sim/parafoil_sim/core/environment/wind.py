@@ -107,7 +107,7 @@ class TurbulenceSettings:
     level: str = "light"           # MIL-F-8785C intensity: none / light / moderate / severe
     hf_length_scale: float = 0.1   # high-frequency band: L / 10 (project choice)
     hf_intensity_scale: float = 0.3  # high-frequency band: 0.3 sigma (project choice)
-    vertical: bool = True
+    vertical: bool = False          # paper: vertical wind neglected; issue: vertical optional
 
     @property
     def w20_mps(self):

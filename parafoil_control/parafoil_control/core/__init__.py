@@ -1,0 +1,5 @@
+"""ROS-free tracking controllers."""
+from .tracking import (BrakeCommand, ControllerGains, TrackingController, TurnRateMap, mix_brakes,
+                       path_errors)
+
+__all__ = ["BrakeCommand", "ControllerGains", "TrackingController", "TurnRateMap", "mix_brakes", "path_errors"]

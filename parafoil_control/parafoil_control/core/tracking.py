@@ -1,0 +1,150 @@
+"""Tracking controllers of the paper (Sec. 3.3): u_lat = u* + C1(x_hat, x*), u_long = C2(x_hat, x*).
+
+Frame: ENU, heading CCW from east. Asymmetric brake da in [-1, 1], positive = right brake =
+right turn (heading decreases); symmetric brake ds in [0, 1].
+
+The turn-rate -> asymmetric-brake map needs no aerodynamic coefficient: the steady turn rate
+of a parafoil is close to proportional to asymmetric deflection (e.g. Yakimenko 2015 Ch. 5), so
+psi_dot ~ -k da with one gain k identified in flight by recursive least squares (forgetting
+factor) on the measured yaw rate against the applied deflection, delayed by the actuator/roll
+response. Until excitation is sufficient, k keeps its prior (a conservative guess).
+"""
+import math
+from dataclasses import dataclass
+
+
+def wrap_pi(a):
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def finite(*xs):
+    return all(isinstance(x, (int, float)) and math.isfinite(x) for x in xs)
+
+
+@dataclass
+class ControllerGains:
+    k_heading: float = 0.8          # 1/s: turn-rate command per rad of heading error
+    k_cross: float = 0.015          # rad/s per m of cross-track error
+    cross_sat_m: float = 25.0       # cross-track error beyond this is clipped (large errors: replan)
+    max_turn_rate_rps: float = 0.45  # feedback authority (guidance plans with less)
+    k_along: float = 0.02           # symmetric brake per m of along-track error (ahead -> brake)
+    k_along_i: float = 0.002        # integral gain (1/m/s)
+    ds_trim: float = 0.2            # nominal symmetric brake (authority both ways)
+    ds_max: float = 0.6
+    flare_altitude_m: float = 4.0   # flare: full symmetric brake below this height
+    flare_brake: float = 1.0
+
+
+@dataclass
+class BrakeCommand:
+    left: float
+    right: float
+    asym: float
+    sym: float
+    turn_rate_cmd_rps: float
+    mode: str
+
+
+def mix_brakes(sym, asym):
+    """(left, right) in [0, 1] from ds and da, lateral priority: da is kept exactly when possible."""
+    asym = min(max(asym, -1.0), 1.0)
+    right, left = sym + 0.5 * asym, sym - 0.5 * asym
+    lo, hi = min(left, right), max(left, right)
+    if lo < 0.0:
+        left, right = left - lo, right - lo
+    elif hi > 1.0:
+        left, right = left - (hi - 1.0), right - (hi - 1.0)
+    return min(max(left, 0.0), 1.0), min(max(right, 0.0), 1.0)
+
+
+def path_errors(x, y, x_ref, y_ref, heading_ref):
+    """(along, cross): along > 0 = ahead of the reference point, cross > 0 = left of the path."""
+    dx, dy = x - x_ref, y - y_ref
+    c, s = math.cos(heading_ref), math.sin(heading_ref)
+    return dx * c + dy * s, -dx * s + dy * c
+
+
+class TurnRateMap:
+    """psi_dot = -k da, k (rad/s per unit brake) identified online by scalar RLS."""
+
+    def __init__(self, k_prior=0.3, forgetting=0.995, delay_s=0.6, k_min=0.05, k_max=3.0):
+        self.k = k_prior
+        self.p = 1.0
+        self.lam = forgetting
+        self.delay_s = delay_s
+        self.k_min, self.k_max = k_min, k_max
+        self._hist = []  # (t, da)
+
+    def brake_for(self, turn_rate_rps):
+        return -turn_rate_rps / self.k
+
+    def update(self, t, da_applied, yaw_rate_meas):
+        if not finite(t, da_applied, yaw_rate_meas):
+            return
+        self._hist.append((t, da_applied))
+        while len(self._hist) > 2 and self._hist[1][0] <= t - self.delay_s:
+            self._hist.pop(0)
+        t0, da = self._hist[0]
+        if t - t0 < 0.5 * self.delay_s or abs(da) < 0.05:
+            return  # no excitation: keep the estimate
+        phi, y = -da, yaw_rate_meas
+        g = self.p * phi / (self.lam + phi * self.p * phi)
+        self.k = min(max(self.k + g * (y - phi * self.k), self.k_min), self.k_max)
+        self.p = (self.p - g * phi * self.p) / self.lam
+
+
+class TrackingController:
+    """Lateral + longitudinal tracking of a time-indexed reference, with flare and fallbacks."""
+
+    def __init__(self, gains: ControllerGains | None = None, turn_map: TurnRateMap | None = None):
+        self.g = gains or ControllerGains()
+        self.map = turn_map or TurnRateMap()
+        self.i_along = 0.0
+        self.last = BrakeCommand(0.0, 0.0, 0.0, 0.0, 0.0, "init")
+        self._t_prev = None
+
+    def _finish(self, t, sym, turn_rate_cmd, mode):
+        g = self.g
+        turn_rate_cmd = min(max(turn_rate_cmd, -g.max_turn_rate_rps), g.max_turn_rate_rps)
+        asym = min(max(self.map.brake_for(turn_rate_cmd), -1.0), 1.0)
+        left, right = mix_brakes(sym, asym)
+        self.last = BrakeCommand(left, right, right - left, 0.5 * (left + right), turn_rate_cmd, mode)
+        return self.last
+
+    def track(self, t, x, y, z, heading, yaw_rate, ref):
+        """ref: (x_ref, y_ref, heading_ref, turn_rate_ff) at time t. Returns BrakeCommand."""
+        g = self.g
+        if not finite(t, x, y, z, heading, yaw_rate) or ref is None or not finite(*ref):
+            return self.hold("invalid_input")
+        self.map.update(t, self.last.asym, yaw_rate)
+        dt = 0.0 if self._t_prev is None else min(max(t - self._t_prev, 0.0), 1.0)
+        self._t_prev = t
+        x_ref, y_ref, h_ref, ff = ref
+        along, cross = path_errors(x, y, x_ref, y_ref, h_ref)
+        cross = min(max(cross, -g.cross_sat_m), g.cross_sat_m)
+        # C1: right of the path (cross < 0) -> turn left (positive rate)
+        rate = ff + g.k_heading * wrap_pi(h_ref - heading) - g.k_cross * cross
+        # C2: ahead (along > 0) -> more symmetric brake; integral with clamping anti-windup
+        sym_unsat = g.ds_trim + g.k_along * along + g.k_along_i * self.i_along
+        sym = min(max(sym_unsat, 0.0), g.ds_max)
+        if sym == sym_unsat or (sym_unsat > g.ds_max) != (along > 0):
+            self.i_along += along * dt
+        if z < g.flare_altitude_m:
+            return self._finish(t, g.flare_brake, rate, "flare")
+        return self._finish(t, sym, rate, "track")
+
+    def steer_heading(self, t, z, heading, yaw_rate, heading_des, ff=0.0, mode="heading"):
+        """Heading hold (baseline guidance, homing fallback)."""
+        g = self.g
+        if not finite(t, z, heading, yaw_rate, heading_des, ff):
+            return self.hold("invalid_input")
+        self.map.update(t, self.last.asym, yaw_rate)
+        rate = ff + g.k_heading * wrap_pi(heading_des - heading)
+        sym = g.flare_brake if z < g.flare_altitude_m else g.ds_trim
+        return self._finish(t, sym, rate, "flare" if z < g.flare_altitude_m else mode)
+
+    def hold(self, mode):
+        """Bad input: keep the last finite command (never emit NaN)."""
+        c = self.last
+        self.last = BrakeCommand(c.left, c.right, c.asym, c.sym, c.turn_rate_cmd_rps, mode)
+        return self.last

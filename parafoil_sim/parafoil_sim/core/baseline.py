@@ -1,0 +1,69 @@
+"""Baseline: X-38 / PGNC-style energy-management (EM) guidance (REFERENCE_NOTES.md).
+
+A sequence of heading-command segments switched on altitude/energy: HOMING toward an
+energy-management centre (EMC) upwind of the target; ENERGY MANAGEMENT: circling the EMC while
+there is excess altitude; then to the final-turn point (FTP) downwind of the target at
+(v - w) h_fa / r (the notes' "target + (v - w)(h/r) along the wind direction"), a FINAL TURN of
+~180 deg into the wind, FINAL APPROACH toward the target into the wind, and FLARE (done by the
+shared controller). Heading commands are tracked by the same controller/plant as the SCP.
+"""
+import math
+from dataclasses import dataclass
+
+from parafoil_control.core.tracking import wrap_pi
+
+
+@dataclass
+class EmSettings:
+    final_approach_altitude_m: float = 60.0  # height at the start of the final approach leg
+    emc_upwind_m: float = 150.0              # EMC offset upwind of the target
+    loiter_radius_m: float = 60.0
+    energy_margin: float = 1.15              # switch to FTP when h <= margin * h needed
+
+
+class EnergyManagementGuidance:
+    def __init__(self, settings: EmSettings | None = None, target=(0.0, 0.0)):
+        self.s = settings or EmSettings()
+        self.target = target
+        self.phase = "homing"
+
+    def heading_command(self, x, y, z, heading, airspeed, sink, wind_xy):
+        """Desired heading (rad, ENU) for the current state; updates the phase."""
+        s = self.s
+        wx, wy = wind_xy
+        wspd = math.hypot(wx, wy)
+        # unit vector the wind blows TO; the final approach flies against it
+        ux, uy = (wx / wspd, wy / wspd) if wspd > 0.3 else (1.0, 0.0)
+        tx, ty = self.target
+        sink = max(sink, 0.3)
+        ground_fa = max(airspeed - wspd, 0.5)
+        d_fa = ground_fa * s.final_approach_altitude_m / sink
+        ftp = (tx + ux * d_fa, ty + uy * d_fa)                        # downwind of the target
+        emc = (tx - ux * s.emc_upwind_m, ty - uy * s.emc_upwind_m)     # upwind of the target
+        into_wind = math.atan2(-uy, -ux)
+        if self.phase in ("homing", "energy_management"):
+            # altitude needed to reach the FTP (worst case: flying downwind costs the least time)
+            d_ftp = math.hypot(ftp[0] - x, ftp[1] - y)
+            h_need = s.final_approach_altitude_m + sink * d_ftp / max(airspeed, 0.5)
+            if z <= s.energy_margin * h_need:
+                self.phase = "to_ftp"
+            else:
+                d_emc = math.hypot(emc[0] - x, emc[1] - y)
+                if d_emc > 2.0 * s.loiter_radius_m and self.phase == "homing":
+                    return math.atan2(emc[1] - y, emc[0] - x)
+                self.phase = "energy_management"
+                # circle the EMC: heading tangent to the circle + radial correction
+                ang = math.atan2(y - emc[1], x - emc[0])
+                radial = (d_emc - s.loiter_radius_m) / s.loiter_radius_m
+                return ang + math.pi / 2 + math.atan(2.0 * radial)
+        if self.phase == "to_ftp":
+            if math.hypot(ftp[0] - x, ftp[1] - y) < 25.0 or z < s.final_approach_altitude_m:
+                self.phase = "final_turn"
+            else:
+                return math.atan2(ftp[1] - y, ftp[0] - x)
+        if self.phase == "final_turn":
+            if abs(wrap_pi(into_wind - heading)) < math.radians(20):
+                self.phase = "final_approach"
+            return into_wind
+        # final approach: home on the target, crab against the wind
+        return math.atan2(ty - y, tx - x)
