@@ -44,7 +44,7 @@ class ScpSettings:
     max_phase1_iterations: int = 28
     time_budget_s: float = 1.0
     rel_tol: float = 1e-3          # stop on relative cost change (paper Sec. 3.2) ...
-    abs_tol: float = 1e-2          # ... with an absolute floor (1e-2 = 0.1 mm of miss at alpha1 = 100)
+    abs_tol: float = 1e-3          # ... with an absolute floor (1e-3 = 10 um of miss at alpha1 = 100)
     fast_solver: bool = True       # equilibration/iterative refinement off; robust retry on failure
 
 
@@ -335,7 +335,8 @@ class ScpGuidance:
         alpha5 = w.eps_h if w.eps_h is not None else 2.0 * w.miss * (disc.t[-1] - disc.t[0])
         P = cs.P(d["P_vals"])
         solver = None
-        phase, j_prev, iters, converged = 1, None, 0, False
+        # a warm start is already near the previous optimum: go straight to phase 2 (eps_h penalised)
+        phase, j_prev, iters, converged = (2 if warm_start is not None else 1), None, 0, False
         status, iter_times = "max_iterations", []
         for it in range(st.max_iterations):
             if time.perf_counter() - t_start > st.time_budget_s:

@@ -1,0 +1,88 @@
+#!/usr/bin/env python3
+"""Independent optimality check (issue 3): converged SCP cost vs a direct-collocation solve of
+the same discretized non-convex problem by IPOPT (CasADi; test/benchmark-only dependency).
+
+NLP: decision = node headings psi_1..psi_M (psi_0 fixed), the same flown model as the SCP's
+feasible trajectories (heading linear in time between nodes, speed v(z(t)), wind integrated
+along z(t), same 8-point quadrature), cost alpha1 ||p_N - p_f|| + alpha2 ||e(psi_N) - e_f|| +
+sum_k c_k ||v_k+1 e(psi_k+1) - v_k e(psi_k)||^2, constraint |psi_k+1 - psi_k| <= psidot_max dt_k.
+IPOPT is started from the SCP solution and from a straight-line guess; the better local optimum
+is the reference. Prints the ratio distribution and one JSON line.
+"""
+import json
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+from parafoil_guidance.core import ScpGuidance  # noqa: E402
+from parafoil_guidance.core.cases import random_problem  # noqa: E402
+from parafoil_guidance.core.model import GL_NODES  # noqa: E402
+from parafoil_guidance.core.scp import _Discretization  # noqa: E402
+
+
+def nlp_cost(problem, psi0_guesses):
+    import casadi as ca
+
+    g = ScpGuidance()
+    disc = _Discretization(problem)
+    d = g._plan_data(problem, disc, g._structure(problem.nodes))
+    M = problem.nodes - 1
+    X = ca.MX.sym("psi", M)
+    s_miss = ca.MX.sym("s", 1)
+    psi = ca.vertcat(problem.heading_rad, X)
+    pos = ca.DM(disc.x0 + disc.W.sum(0))
+    dpsi = psi[1:] - psi[:-1]
+    for k in range(M):
+        for q in range(len(GL_NODES)):
+            ang = psi[k] + dpsi[k] * GL_NODES[q]
+            pos = pos + disc.vq_w[k, q] * ca.vertcat(ca.cos(ang), ca.sin(ang))
+    miss_vec = pos - ca.DM(disc.target)
+    e_f = np.array([np.cos(problem.target_heading_rad), np.sin(problem.target_heading_rad)])
+    head_vec = ca.vertcat(ca.cos(psi[-1]), ca.sin(psi[-1])) - ca.DM(e_f)
+    u = ca.horzcat(disc.v * ca.cos(psi), disc.v * ca.sin(psi))
+    du = u[1:, :] - u[:-1, :]
+    smooth = ca.sum1(ca.DM(d["c"]) * ca.sum2(du ** 2))
+    w = problem.weights
+    J = w.miss * s_miss + w.heading * ca.sqrt(ca.sumsqr(head_vec) + 1e-12) + smooth
+    # epigraph of the miss norm, smoothed at 0 by 1e-12 m^2 (1e-4 in cost at alpha1 = 100)
+    gcons = ca.vertcat(dpsi, s_miss - ca.sqrt(ca.sumsqr(miss_vec) + 1e-12))
+    lbg = np.concatenate([-disc.max_dpsi, [0.0]])
+    ubg = np.concatenate([disc.max_dpsi, [np.inf]])
+    solver = ca.nlpsol("s", "ipopt", {"x": ca.vertcat(X, s_miss), "f": J, "g": gcons},
+                       {"ipopt.print_level": 0, "print_time": 0, "ipopt.tol": 1e-8, "ipopt.max_iter": 500})
+    best = np.inf
+    for guess in psi0_guesses:
+        p = disc.propagate(guess)
+        s0 = np.linalg.norm(p[-1] - disc.target) + 1e-3
+        r = solver(x0=np.concatenate([guess[1:], [s0]]), lbg=lbg, ubg=ubg, lbx=np.r_[-np.inf * np.ones(M), 0.0])
+        if os.environ.get("OPT_DEBUG"):
+            print(solver.stats()["return_status"], float(r["f"]))
+        if solver.stats()["return_status"] in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
+            best = min(best, float(r["f"]))
+    return best
+
+
+def main(cases=20, seed=11):
+    rng = np.random.default_rng(seed)
+    g = ScpGuidance()
+    ratios = []
+    for _ in range(cases):
+        p = random_problem(rng)
+        plan = g.solve(p)
+        straight = np.full(p.nodes, p.heading_rad)
+        ref = nlp_cost(p, [plan.heading, straight])
+        ratios.append(plan.cost / ref)
+        print(f"scp {plan.cost:10.4f}  ipopt {ref:10.4f}  ratio {plan.cost / ref:.4f}  "
+              f"miss {plan.terminal_miss_m:8.2f} m  converged {plan.converged}")
+    r = np.array(ratios)
+    res = {"cases": cases, "ratio_median": float(np.median(r)), "ratio_p90": float(np.percentile(r, 90)),
+           "ratio_max": float(r.max()), "ratio_min": float(r.min()),
+           "within_2pct_fraction": float(np.mean(r <= 1.02))}
+    print(json.dumps(res))
+    return res
+
+
+if __name__ == "__main__":
+    main(int(sys.argv[1]) if len(sys.argv) > 1 else 20)
