@@ -4,7 +4,7 @@ SHELL := /bin/bash
 PY ?= python3
 VENV := .venv
 PKGS := parafoil_guidance parafoil_control parafoil_sim
-PKG_META := $(foreach p,$(PKGS),$(p)/package.xml $(p)/setup.py $(p)/setup.cfg $(wildcard $(p)/config/*))
+PKG_META := $(foreach p,$(PKGS),$(p)/package.xml $(p)/setup.py $(p)/setup.cfg $(wildcard $(p)/config/*)) $(shell find $(PKGS) -name "*.py" -not -path "*/test/*")
 DEPS_STAMP := $(VENV)/.deps-$(shell cat requirements.in requirements.lock | sha1sum | cut -c1-12)
 BUILD_STAMP := ros2_ws/install/.build-stamp
 

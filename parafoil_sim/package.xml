@@ -3,7 +3,7 @@
 <package format="3">
   <name>parafoil_sim</name>
   <version>0.1.0</version>
-  <description>6-DOF parafoil-payload truth plant, atmosphere, Dryden wind, closed-loop runner, Monte-Carlo, MCAP recording and replay.</description>
+  <description>6-DOF parafoil truth plant, ISA, Dryden wind, closed loop, Monte-Carlo, MCAP recording.</description>
   <maintainer email="dev@parafoil-scp.invalid">parafoil-scp developers</maintainer>
   <license>Apache-2.0</license>
 

@@ -16,7 +16,7 @@ setup(
     package_data={"": ["*.yaml"]},
     install_requires=["setuptools"],
     zip_safe=True,
-    description="6-DOF parafoil-payload truth plant, atmosphere, Dryden wind, closed-loop runner, Monte-Carlo, MCAP recording and replay.",
+    description="6-DOF parafoil truth plant, ISA, Dryden wind, closed loop, Monte-Carlo, MCAP recording.",
     license="Apache-2.0",
     tests_require=["pytest"],
     entry_points={

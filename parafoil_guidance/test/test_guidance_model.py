@@ -1,9 +1,8 @@
 """Closed-form descent model against numerical quadrature (independent of the derivation)."""
 import numpy as np
 import pytest
-from scipy.integrate import quad, solve_ivp
-
 from parafoil_guidance.core import DescentModel, density_kgpm3
+from scipy.integrate import quad, solve_ivp
 
 
 @pytest.mark.parametrize("z0,r0", [(1200.0, 7.9), (300.0, 4.0), (1500.0, 2.3)])

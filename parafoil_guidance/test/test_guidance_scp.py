@@ -5,10 +5,9 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from scipy.integrate import solve_ivp
-
 from parafoil_guidance.core import DescentModel, GuidanceProblem, ScpGuidance, WindProfile
 from parafoil_guidance.core.cases import random_problem
+from scipy.integrate import solve_ivp
 
 PLANNER = ScpGuidance()
 

@@ -3,11 +3,10 @@ import math
 
 import numpy as np
 import pytest
-
 from parafoil_sim.core.dynamics.sixdof import SixDofModel, quat_from_euler, rotation_matrix
 from parafoil_sim.core.environment import atmosphere
-from parafoil_sim.core.simulator import InitialState, SimConfig, Simulator
 from parafoil_sim.core.environment.wind import TurbulenceSettings
+from parafoil_sim.core.simulator import InitialState, SimConfig, Simulator
 from parafoil_sim.core.vehicle import load_vehicle
 from parafoil_sim.core.vehicle.parameters import VehicleError, parse_vehicle
 

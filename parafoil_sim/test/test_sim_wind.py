@@ -3,7 +3,6 @@ import math
 
 import numpy as np
 import pytest
-
 from parafoil_sim.core.environment.wind import FT, KT, DrydenBand, dryden_scales
 
 

@@ -9,11 +9,10 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-
 from parafoil_control.core import ControllerGains, TrackingController
 from parafoil_guidance.core import Replanner, ReplanSettings, WindProfile
 
-from .baseline import EnergyManagementGuidance, EmSettings
+from .baseline import EmSettings, EnergyManagementGuidance
 from .environment.wind import TurbulenceSettings, power_law_profile
 from .simulator import InitialState, NavNoise, SimConfig, Simulator
 from .vehicle import load_vehicle
