@@ -73,13 +73,17 @@ def main(cases=20, seed=11):
         plan = g.solve(p)
         straight = np.full(p.nodes, p.heading_rad)
         ref = nlp_cost(p, [plan.heading, straight])
-        ratios.append(plan.cost / ref)
-        print(f"scp {plan.cost:10.4f}  ipopt {ref:10.4f}  ratio {plan.cost / ref:.4f}  "
+        ratio = plan.cost / ref if np.isfinite(ref) else float("nan")   # nan: IPOPT found no solution
+        ratios.append(ratio)
+        print(f"scp {plan.cost:10.4f}  ipopt {ref:10.4f}  ratio {ratio:.4f}  "
               f"miss {plan.terminal_miss_m:8.2f} m  converged {plan.converged}")
     r = np.array(ratios)
-    res = {"cases": cases, "ratio_median": float(np.median(r)), "ratio_p90": float(np.percentile(r, 90)),
-           "ratio_max": float(r.max()), "ratio_min": float(r.min()),
-           "within_2pct_fraction": float(np.mean(r <= 1.02))}
+    ok = r[np.isfinite(r)]
+    res = {"cases": cases, "reference_solved": int(ok.size), "reference_failed": int(cases - ok.size)}
+    if ok.size:
+        res.update(ratio_median=float(np.median(ok)), ratio_p90=float(np.percentile(ok, 90)),
+                   ratio_max=float(ok.max()), ratio_min=float(ok.min()),
+                   within_2pct_of_solved=float(np.mean(ok <= 1.02)))
     print(json.dumps(res))
     return res
 
