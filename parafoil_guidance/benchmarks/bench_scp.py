@@ -18,8 +18,8 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from parafoil_guidance.core import DescentModel, GuidanceProblem, ScpGuidance  # noqa: E402
-from parafoil_guidance.core.cases import random_problem  # noqa: E402
+from parafoil_guidance.core import ScpGuidance  # noqa: E402
+from parafoil_guidance.core.cases import random_problem, replan_problem  # noqa: E402
 from parafoil_guidance.core.scp import _Discretization  # noqa: E402
 
 
@@ -79,14 +79,7 @@ def main():
         iters.append(plan.iterations)
         conv += plan.converged
         # warm replan 2 s later from the plan's own state
-        x, y, psi, _ = plan.sample(2.0)
-        z = float(np.interp(2.0, plan.t, plan.z))
-        m = DescentModel(p.z_m, p.airspeed_mps, p.sink_rate_mps)
-        p2 = GuidanceProblem(x_m=x, y_m=y, z_m=z, heading_rad=psi, target_x_m=0.0, target_y_m=0.0,
-                             target_heading_rad=p.target_heading_rad, airspeed_mps=float(m.airspeed_mps(z)),
-                             sink_rate_mps=float(m.sink_rate_mps(z)), max_turn_rate_rps=p.max_turn_rate_rps,
-                             wind=p.wind, t0_s=2.0)
-        w = g.solve(p2, warm_start=plan)
+        w = g.solve(replan_problem(p, plan, 2.0), warm_start=plan)
         warm.append(w.solve_time_s)
         warm_iters.append(w.iterations)
     nsub = min(args.naive_cases, len(problems))

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from parafoil_guidance.core import DescentModel, GuidanceProblem, ScpGuidance, WindProfile
-from parafoil_guidance.core.cases import random_problem
+from parafoil_guidance.core.cases import random_problem, replan_problem
 from scipy.integrate import solve_ivp
 
 PLANNER = ScpGuidance()
@@ -133,13 +133,7 @@ def test_warm_start_replan_is_fast_and_consistent():
     problem = reachable_problem(rng)
     plan = PLANNER.solve(problem)
     # replan 2 s later from the plan's own state: warm start should converge in few iterations
-    x, y, psi, _ = plan.sample(2.0)
-    z = float(np.interp(2.0, plan.t, plan.z))
-    m = DescentModel(problem.z_m, problem.airspeed_mps, problem.sink_rate_mps)
-    p2 = GuidanceProblem(x_m=x, y_m=y, z_m=z, heading_rad=psi, target_x_m=0, target_y_m=0,
-                         target_heading_rad=problem.target_heading_rad, airspeed_mps=float(m.airspeed_mps(z)),
-                         sink_rate_mps=float(m.sink_rate_mps(z)), max_turn_rate_rps=problem.max_turn_rate_rps,
-                         wind=problem.wind, t0_s=2.0)
+    p2 = replan_problem(problem, plan, 2.0)
     warm = PLANNER.solve(p2, warm_start=plan)
     cold = PLANNER.solve(p2)
     check_plan(p2, warm)

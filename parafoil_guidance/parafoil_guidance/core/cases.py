@@ -27,3 +27,16 @@ def random_problem(rng: np.random.Generator, nodes=40, airspeed_mps=18.5, sink_r
         target_heading_rad=float(np.arctan2(-np.sin(wdir), -np.cos(wdir))),  # land into the wind
         airspeed_mps=airspeed_mps, sink_rate_mps=sink_rate_mps, max_turn_rate_rps=max_turn_rate_rps,
         wind=wind, nodes=nodes)
+
+
+def replan_problem(problem: GuidanceProblem, plan, t_s: float) -> GuidanceProblem:
+    """The problem seen at time t_s when the vehicle has flown `plan` exactly (warm-start cases)."""
+    import dataclasses
+
+    from .model import DescentModel
+
+    x, y, psi, _ = plan.sample(t_s)
+    z = float(np.interp(t_s, plan.t, plan.z))
+    m = DescentModel(problem.z_m, problem.airspeed_mps, problem.sink_rate_mps, problem.t0_s)
+    return dataclasses.replace(problem, x_m=x, y_m=y, z_m=z, heading_rad=psi, t0_s=t_s,
+                               airspeed_mps=float(m.airspeed_mps(z)), sink_rate_mps=float(m.sink_rate_mps(z)))
