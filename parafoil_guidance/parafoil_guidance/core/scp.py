@@ -30,7 +30,7 @@ import clarabel
 import numpy as np
 from scipy import sparse
 
-from .model import DescentModel
+from .model import GL_NODES, DescentModel
 from .problem import GuidanceProblem
 
 
@@ -110,7 +110,6 @@ class _Discretization:
 
     def air_displacement(self, psi):
         """Displacement through the air of each step flying at v(z(t)), heading linear in t."""
-        from .model import GL_NODES
         dpsi = wrap_pi(np.diff(psi))
         psq = psi[:-1, None] + dpsi[:, None] * GL_NODES[None, :]
         return np.stack([(self.vq_w * np.cos(psq)).sum(1), (self.vq_w * np.sin(psq)).sum(1)], axis=1)
@@ -203,7 +202,6 @@ class _ConicStructure:
         pcsc = sparse.csc_matrix((ids, (prow, pcol)), shape=(self.n, self.n))
         self.P_perm = pcsc.data.astype(int) - 1
         self.P_indices, self.P_indptr = pcsc.indices.copy(), pcsc.indptr.copy()
-        self.nP_diag = 2 * M
 
     def A(self, values):
         return sparse.csc_matrix((values[self.A_perm], self.A_indices, self.A_indptr), shape=(self.m, self.n))

@@ -45,7 +45,6 @@ class SixDofModel:
         self._Minv = np.linalg.inv(M6).tolist()
         self._r = [float(x) for x in r]
         a = vehicle.aero
-        self._a = a
         self._coef = tuple(a[k] for k in ("CL0", "CLa", "CLds", "CD0", "CDa2", "CDds", "CYb", "Clb", "Clp",
                                           "Clr", "Clda", "Cm0", "Cma", "Cmq", "Cnb", "Cnp", "Cnr", "Cnda"))
         self._S, self._b, self._c = vehicle.area_m2, vehicle.span_m, vehicle.chord_m
