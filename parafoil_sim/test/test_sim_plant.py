@@ -40,6 +40,26 @@ def test_trim_glide_matches_published_snowflake():
     assert math.hypot(h2, s2) == pytest.approx(expect, rel=0.10)
 
 
+@pytest.mark.parametrize("from_rad", [0.0, math.pi / 2, math.pi, -math.pi / 4])
+def test_uniform_wind_does_not_change_flight_relative_to_air(from_rad):
+    """Galilean invariance: in a uniform steady wind the air-relative trim equals the still-air
+    trim, the heading does not weathervane, and ground velocity = air velocity + wind."""
+    from parafoil_guidance.core import WindProfile
+
+    def fly(wind_en):
+        sim = Simulator(SimConfig(turbulence=TurbulenceSettings(level="none"), initial=InitialState(z_m=3000.0),
+                                  wind_profile=WindProfile.constant(*wind_en)))
+        sim.step(0.3, 0.1, 40.0)
+        tr = sim.truth()
+        return tr["velocity_mps"] - np.r_[wind_en, 0.0], tr
+    still, tr0 = fly((0.0, 0.0))
+    w = 6.0 * np.array([math.cos(from_rad + math.pi), math.sin(from_rad + math.pi)])
+    air, tr1 = fly(w)
+    np.testing.assert_allclose(air, still, atol=1e-6)
+    assert tr1["heading_rad"] == pytest.approx(tr0["heading_rad"], abs=1e-6)
+    np.testing.assert_allclose(tr1["position_m"][:2] - tr0["position_m"][:2], w * 40.0, atol=1e-4)
+
+
 def test_turn_rate_monotone_and_saturates():
     rates = []
     for da in (0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.5):

@@ -52,6 +52,11 @@ class GuidanceProblem:
     weights: Weights = field(default_factory=Weights)
     eps_h_mps: float | None = None   # speed slack of SCP phase 1; default 0.05 * airspeed
     eps_u_mps: float | None = None   # trust region; default 0.35 * airspeed
+    # final approach (beyond the paper): over the last final_approach_s of the plan the turn-rate
+    # bound drops to final_approach_turn_rate_rps, so the plan lines up on its final heading early
+    # (a straight final into the wind, as flown in practice) instead of turning until touchdown
+    final_approach_s: float = 0.0
+    final_approach_turn_rate_rps: float = 0.05
 
     def __post_init__(self):
         def finite(name, value):
@@ -59,7 +64,8 @@ class GuidanceProblem:
                 raise ProblemError(f"{name} must be a finite number (got {value!r})")
 
         for name in ("x_m", "y_m", "z_m", "heading_rad", "target_x_m", "target_y_m", "airspeed_mps",
-                     "sink_rate_mps", "max_turn_rate_rps", "final_altitude_m", "t0_s"):
+                     "sink_rate_mps", "max_turn_rate_rps", "final_altitude_m", "t0_s", "final_approach_s",
+                     "final_approach_turn_rate_rps"):
             finite(name, getattr(self, name))
         if self.target_heading_rad is not None:
             finite("target_heading_rad", self.target_heading_rad)
@@ -69,6 +75,9 @@ class GuidanceProblem:
             raise ProblemError("sink_rate_mps must be positive (sink rate is positive down)")
         if self.max_turn_rate_rps <= 0:
             raise ProblemError("max_turn_rate_rps must be positive")
+        if self.final_approach_s < 0 or not 0 < self.final_approach_turn_rate_rps <= self.max_turn_rate_rps:
+            raise ProblemError("final_approach_s must be >= 0 and final_approach_turn_rate_rps in "
+                               "(0, max_turn_rate_rps]")
         if not isinstance(self.nodes, int) or self.nodes < 3:
             raise ProblemError(f"nodes must be an integer >= 3 (got {self.nodes!r})")
         if self.z_m <= self.final_altitude_m:

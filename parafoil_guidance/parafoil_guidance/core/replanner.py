@@ -6,8 +6,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .problem import GuidanceProblem, ProblemError
+from .model import DescentModel
+from .problem import GuidanceProblem, ProblemError, Weights
 from .scp import Plan, ScpGuidance, ScpSettings
+from .wind_estimator import WindEstimator, WindEstimatorSettings
+from .wind_profile import WindProfile
 
 
 @dataclass
@@ -17,16 +20,32 @@ class ReplanSettings:
     min_altitude_m: float = 25.0     # below this, keep tracking the last plan (plans degenerate)
     max_turn_rate_rps: float = 0.25  # planning bound (the vehicle can do more: margin for feedback)
     nodes: int = 40
+    final_approach_s: float = 10.0   # straight-ish final leg (GuidanceProblem.final_approach_s)
+    final_approach_turn_rate_rps: float = 0.05
     filter_tau_s: float = 3.0        # low-pass of the measured airspeed and sink rate
     target_x_m: float = 0.0
     target_y_m: float = 0.0
     target_heading_rad: float | None = None  # None: into the ground wind (or `fallback_heading_rad`)
     fallback_heading_rad: float = 0.0
+    miss_weight: float = 100.0       # Weights.miss (per m)
+    heading_weight: float = 10.0     # Weights.heading (~per rad of final heading error)
+    # energy margin: plans use this fraction less than the time left (the plan's sink rate is
+    # raised to match), so a headwind gust that costs distance is recoverable; the excess shrinks
+    # with the time to go (m x T) and each replan removes it
+    time_margin: float = 0.0
+    time_margin_floor_s: float = 0.0  # no margin on the last this-many seconds
+    # wind margin: plan against a wind stronger by this much (m/s, along the surface wind), so
+    # plans keep the vehicle upwind; a gust that eats ground speed on the final leg into the wind is
+    # then recoverable, and each replan removes the excess (Delta w x time to go -> 0 at touchdown)
+    wind_margin_mps: float = 0.0
+    estimate_gust: bool = True       # plan with profile + in-flight gust estimate (wind_estimator.py)
 
 
 class Replanner:
-    def __init__(self, settings: ReplanSettings | None = None, scp_settings: ScpSettings | None = None):
+    def __init__(self, settings: ReplanSettings | None = None, scp_settings: ScpSettings | None = None,
+                 wind_settings: WindEstimatorSettings | None = None):
         self.s = settings or ReplanSettings()
+        self.wind_estimator = WindEstimator(wind_settings)
         self.planner = ScpGuidance(scp_settings)
         self.plan: Plan | None = None
         self.t_last = -math.inf
@@ -53,6 +72,26 @@ class Replanner:
             self.sink += a * (sink - self.sink)
         self.t_filter = t
 
+    def planning_wind(self, wind, z):
+        """Known profile + in-flight gust estimate + wind margin (the wind the plan is made for)."""
+        w = self.wind_estimator.planning_wind(wind, z, self.sink) if self.s.estimate_gust else wind
+        w0 = wind(0.0)
+        n = math.hypot(w0[0], w0[1])
+        if self.s.wind_margin_mps <= 0.0 or n < 0.5:
+            return w
+        m = self.s.wind_margin_mps / n
+        return WindProfile(w.altitude_m, w.east_mps + m * w0[0], w.north_mps + m * w0[1])
+
+    def _planning_sink(self, z):
+        m, t_floor = self.s.time_margin, self.s.time_margin_floor_s
+        if m <= 0.0:
+            return self.sink
+        t_rem = float(DescentModel(z, 1.0, self.sink).time_at_altitude_s(0.0))
+        if t_rem <= t_floor:
+            return self.sink
+        # t(z) scales as 1 / sink_rate exactly (closed form), so this sets the planned time to go
+        return self.sink * t_rem / (t_floor + (t_rem - t_floor) * (1.0 - m))
+
     def update(self, t, position, velocity, heading, wind, force=False):
         """Feed one navigation sample; returns a new Plan when one was made, else None."""
         vals = [t, *position, *velocity, heading]
@@ -63,6 +102,10 @@ class Replanner:
         w = wind(z)
         air = math.hypot(velocity[0] - w[0], velocity[1] - w[1])
         sink = -float(velocity[2])
+        if self.s.estimate_gust:
+            self.wind_estimator.update(t, velocity[:2], float(heading), w, air if self.airspeed is None
+                                       else self.airspeed)
+            air = self.wind_estimator.airspeed_mps
         if air > 0.5 and sink > 0.1:
             self._filter(t, air, sink)
         if self.airspeed is None or z < self.s.min_altitude_m:
@@ -76,8 +119,12 @@ class Replanner:
             problem = GuidanceProblem(
                 x_m=x, y_m=y, z_m=z, heading_rad=float(heading), target_x_m=self.s.target_x_m,
                 target_y_m=self.s.target_y_m, target_heading_rad=self.target_heading(wind),
-                airspeed_mps=self.airspeed, sink_rate_mps=self.sink, max_turn_rate_rps=self.s.max_turn_rate_rps,
-                wind=wind, nodes=self.s.nodes, t0_s=float(t))
+                airspeed_mps=self.airspeed, sink_rate_mps=self._planning_sink(z),
+                max_turn_rate_rps=self.s.max_turn_rate_rps,
+                wind=self.planning_wind(wind, z),
+                weights=Weights(miss=self.s.miss_weight, heading=self.s.heading_weight),
+                nodes=self.s.nodes, t0_s=float(t), final_approach_s=self.s.final_approach_s,
+                final_approach_turn_rate_rps=self.s.final_approach_turn_rate_rps)
         except ProblemError as e:
             self.last_error = f"problem rejected: {e}"
             return None

@@ -106,7 +106,10 @@ class _Discretization:
         self.W = np.einsum("mq,mqc->mc", self.wq, p.wind(zq))
         self.x0 = np.array([p.x_m, p.y_m])
         self.target = np.array([p.target_x_m, p.target_y_m])
-        self.max_dpsi = p.max_turn_rate_rps * self.dt
+        # heading change allowed per step: psidot_max, and the final-approach rate over the part of
+        # the step inside the last final_approach_s
+        inside = np.clip(self.t[1:] - max(self.t[-1] - p.final_approach_s, self.t[0]), 0.0, self.dt)
+        self.max_dpsi = p.max_turn_rate_rps * (self.dt - inside) + p.final_approach_turn_rate_rps * inside
 
     def air_displacement(self, psi):
         """Displacement through the air of each step flying at v(z(t)), heading linear in t."""

@@ -108,15 +108,15 @@ class Simulator:
     def truth(self):
         s = self.state
         R = rotation_matrix(*s[6:10])
-        v_ned = R @ np.array(s[3:6])
+        v_ned = R @ np.array(s[3:6]) + np.array(self._wind_ned)   # state velocity is air-relative
         roll, pitch, yaw = euler_from_quat(*s[6:10])
         return dict(position_m=np.array([s[1], s[0], -s[2]]), velocity_mps=np.array([v_ned[1], v_ned[0], -v_ned[2]]),
                     heading_rad=math.pi / 2 - yaw, roll_rad=roll, pitch_rad=pitch, yaw_rate_rps=-s[12],
                     wind_mps=np.array(self._wind_now))
 
     def airspeed_mps(self):
-        tr = self.truth()
-        return float(np.linalg.norm(tr["velocity_mps"] - tr["wind_mps"]))
+        s = self.state
+        return math.sqrt(s[3] ** 2 + s[4] ** 2 + s[5] ** 2)
 
     def _actuators(self, dt):
         vp = self.vehicle
@@ -149,7 +149,12 @@ class Simulator:
         if self._steps % self._wind_every == 0:
             speed = math.sqrt(s[3] ** 2 + s[4] ** 2 + s[5] ** 2)  # ~airspeed scale for the gust filters
             self._wind_now = self.wind.step(dt * self._wind_every, h, speed, self.truth_track())
+            old = self._wind_ned
             self._wind_ned = enu_to_ned(self._wind_now)
+            # ground velocity is continuous across the wind step: shift the air-relative velocity
+            R = rotation_matrix(*s[6:10])
+            dw = R.T @ np.subtract(self._wind_ned, old)
+            s[3], s[4], s[5] = s[3] - float(dw[0]), s[4] - float(dw[1]), s[5] - float(dw[2])
             self._rho = float(atmosphere.density_kgpm3(h))
         self._steps += 1
         new = self.model.rk4(s, dt, self._wind_ned, self._rho, da, ds)

@@ -1,13 +1,19 @@
 """6-DOF rigid parafoil-payload model with apparent mass (Kirchhoff form).
 
 Internal convention (this module only): NED world, FRD body, quaternion body->NED (w, x, y, z).
-State s = [pN, pE, pD, u, v, w, qw, qx, qy, qz, p, q, r] (13). Everything outside converts to ENU.
+State s = [pN, pE, pD, u, v, w, qw, qx, qy, qz, p, q, r] (13), where (u, v, w) is the velocity
+RELATIVE TO THE AIR in body axes. Everything outside converts to ENU.
 
 Equations: generalized momenta (P, H) = M6 [v; omega] with
   M6 = [[m I + Ma, -Ma S(r)], [S(r) Ma, I + Ia - S(r) Ma S(r)]]
 (Ma, Ia diagonal apparent mass/inertia located at r = CG -> canopy; Lissaman & Brown 1993 as
 used in Yakimenko 2015 Ch. 5), Kirchhoff: dP/dt = -w x P + F, dH/dt = -w x H - v x P + M.
-Apparent-mass terms use the ground-relative velocity (wind unsteadiness is neglected there).
+The equations are written in the frame moving with the local air mass: in a uniform steady wind
+that frame is inertial, so the flight relative to the air is exactly the still-air flight
+(Galilean invariance, tested), and the ground velocity is R (u, v, w) + wind. When the wind changes
+(gust update, shear crossed while descending), the simulator keeps the ground velocity continuous
+by shifting (u, v, w) by the wind step (the rigid body's inertia; the added-mass reaction to air
+acceleration, Ma dw/dt, is neglected).
 Canopy aerodynamics (Yakimenko 2015 Table 5.3 coefficient model) act at r with the canopy-point
 air velocity; the canopy angle of attack includes the rigging angle; payload drag at the CG.
 Brakes are normalised deflections in [0, 1] of max_brake_m: asymmetric da = right - left
@@ -74,10 +80,6 @@ class SixDofModel:
         r32 = 2 * (qy * qz + qw * qx)
         r33 = 1 - 2 * (qx * qx + qy * qy)
         wn, we, wd = wind_ned
-        # wind in body
-        wbx = r11 * wn + r21 * we + r31 * wd
-        wby = r12 * wn + r22 * we + r32 * wd
-        wbz = r13 * wn + r23 * we + r33 * wd
         fx = fy = fz = mx = my = mz = 0.0
         if self._mg:
             fx, fy, fz = r31 * self._mg, r32 * self._mg, r33 * self._mg
@@ -85,10 +87,10 @@ class SixDofModel:
             (CL0, CLa, CLds, CD0, CDa2, CDds, CYb, Clb, Clp, Clr, Clda, Cm0, Cma, Cmq, Cnb, Cnp, Cnr,
              Cnda) = self._coef
             rx, ry, rz = self._r
-            # air velocity at the canopy: v - wind + omega x r
-            ax = u - wbx + (q * rz - r * ry)
-            ay = v - wby + (r * rx - p * rz)
-            az = w - wbz + (p * ry - q * rx)
+            # air velocity at the canopy: v_air + omega x r
+            ax = u + (q * rz - r * ry)
+            ay = v + (r * rx - p * rz)
+            az = w + (p * ry - q * rx)
             V = math.sqrt(ax * ax + ay * ay + az * az)
             if V > 1e-3:
                 alpha_b = math.atan2(az, ax)
@@ -115,7 +117,7 @@ class SixDofModel:
                 my += rz * Fx - rx * Fz + qS * c * Cm
                 mz += rx * Fy - ry * Fx + qS * b * Cn
             if self._pd:
-                px, py, pz = u - wbx, v - wby, w - wbz
+                px, py, pz = u, v, w
                 Vp = math.sqrt(px * px + py * py + pz * pz)
                 kd = -self._pd * rho * Vp
                 fx += kd * px
@@ -133,7 +135,7 @@ class SixDofModel:
         dnu = [m0 * g0 + m1 * g1 + m2 * g2 + m3 * g3 + m4 * g4 + m5 * g5
                for m0, m1, m2, m3, m4, m5 in self._Minv]
         return [
-            r11 * u + r12 * v + r13 * w, r21 * u + r22 * v + r23 * w, r31 * u + r32 * v + r33 * w,
+            r11 * u + r12 * v + r13 * w + wn, r21 * u + r22 * v + r23 * w + we, r31 * u + r32 * v + r33 * w + wd,
             dnu[0], dnu[1], dnu[2],
             0.5 * (-qx * p - qy * q - qz * r), 0.5 * (qw * p + qy * r - qz * q),
             0.5 * (qw * q + qz * p - qx * r), 0.5 * (qw * r + qx * q - qy * p),

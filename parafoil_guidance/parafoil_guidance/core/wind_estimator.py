@@ -1,0 +1,114 @@
+"""In-flight estimate of the wind the forecast does not contain (the low-frequency gust).
+
+The guidance knows a mean profile w(z). Turbulence adds a gust g that stays correlated for tens
+of seconds near the ground (Dryden: L_u / V ~ 20-40 s below 100 m, MIL-F-8785C), long enough to
+matter for the last replans. With GPS ground velocity v_g and heading psi,
+
+    v_g - w(z) = V_a [cos psi, sin psi] + g + noise,
+
+is linear in the state s = [V_a, g_e, g_n] (airspeed, gust east, gust north): a 3-state Kalman
+filter, V_a a slow random walk, g a first-order Gauss-Markov process (the Dryden u/v bands'
+low-pass, time constant tau). Straight flight alone cannot separate V_a from the along-heading
+gust; turns make it observable and the priors split the rest (slow = airspeed, fast = gust).
+No aerodynamic coefficient is needed. Samples are averaged over `update_period_s` before each
+filter update: heading noise sits in the regressor (errors in variables), which biases the
+airspeed low by ~V sigma_psi^2 per update; averaging 10 samples and updating 10x less often cuts
+that bias 100x (measured: 1 deg heading noise at 10 Hz drifted V_a by -3 m/s in 200 s before).
+
+For planning, the predicted gust decays as exp(-dt / tau) along the plan's time of flight:
+``planning_wind`` returns a WindProfile with that offset added, so the SCP is unchanged.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .wind_profile import WindProfile
+
+
+@dataclass
+class WindEstimatorSettings:
+    gust_tau_s: float = 25.0          # Dryden L_u / V near the ground, ~200 m / 7 m/s (MIL-F-8785C)
+    gust_sigma_mps: float = 1.2       # light turbulence sigma_u at 50 m (MIL-F-8785C worked value)
+    airspeed_walk_mps_per_sqrt_s: float = 0.02   # slow airspeed change (density, brake trim)
+    measurement_std_mps: float = 0.35  # sideslip, crab in turns, GNSS velocity noise
+    airspeed_prior_std_mps: float = 1.0
+    max_gust_mps: float = 5.0          # clamp: a larger "gust" is a fault, not wind
+    update_period_s: float = 1.0       # samples are averaged over this window, then one update
+
+
+class WindEstimator:
+    def __init__(self, settings: WindEstimatorSettings | None = None):
+        self.s = settings or WindEstimatorSettings()
+        self.x = None          # [V_a, g_e, g_n]
+        self.P = None
+        self.t = None
+        self._acc = None       # [sum d_e, sum d_n, sum cos, sum sin, count, first t]
+
+    @property
+    def gust_mps(self):
+        return np.zeros(2) if self.x is None else self.x[1:].copy()
+
+    @property
+    def airspeed_mps(self):
+        return None if self.x is None else float(self.x[0])
+
+    def update(self, t, ground_velocity_en, heading_rad, profile_wind_en, airspeed_guess_mps):
+        """One navigation sample. Non-finite input is ignored (returns False)."""
+        vals = (t, *ground_velocity_en, heading_rad, *profile_wind_en, airspeed_guess_mps)
+        if not all(math.isfinite(float(v)) for v in vals):
+            return False
+        d = np.asarray(ground_velocity_en, float)[:2] - np.asarray(profile_wind_en, float)[:2]
+        if self._acc is None:
+            self._acc = [0.0, 0.0, 0.0, 0.0, 0, t]
+        a = self._acc
+        a[0] += d[0]
+        a[1] += d[1]
+        a[2] += math.cos(heading_rad)
+        a[3] += math.sin(heading_rad)
+        a[4] += 1
+        if self.x is not None and t - a[5] < self.s.update_period_s:
+            return True
+        self._acc = None
+        n = a[4]
+        return self._kalman(t, np.array([a[0] / n, a[1] / n]), math.atan2(a[3], a[2]), airspeed_guess_mps)
+
+    def _kalman(self, t, d, heading_rad, airspeed_guess_mps):
+        s = self.s
+        if self.x is None:
+            self.x = np.array([float(airspeed_guess_mps), 0.0, 0.0])
+            self.P = np.diag([s.airspeed_prior_std_mps ** 2, s.gust_sigma_mps ** 2, s.gust_sigma_mps ** 2])
+            self.t = t
+        dt = min(max(t - self.t, 0.0), 5.0)
+        self.t = t
+        # predict: V_a random walk, gust Gauss-Markov (exact discretization)
+        a = math.exp(-dt / s.gust_tau_s)
+        F = np.diag([1.0, a, a])
+        Q = np.diag([s.airspeed_walk_mps_per_sqrt_s ** 2 * dt, s.gust_sigma_mps ** 2 * (1 - a * a),
+                     s.gust_sigma_mps ** 2 * (1 - a * a)])
+        self.x = F @ self.x
+        self.P = F @ self.P @ F.T + Q
+        c, sn = math.cos(heading_rad), math.sin(heading_rad)
+        H = np.array([[c, 1.0, 0.0], [sn, 0.0, 1.0]])
+        y = d - H @ self.x
+        S = H @ self.P @ H.T + np.eye(2) * s.measurement_std_mps ** 2
+        K = self.P @ H.T @ np.linalg.inv(S)
+        self.x = self.x + K @ y
+        self.P = (np.eye(3) - K @ H) @ self.P
+        self.P = 0.5 * (self.P + self.P.T)
+        g = self.x[1:]
+        n = float(np.hypot(*g))
+        if n > s.max_gust_mps:
+            self.x[1:] *= s.max_gust_mps / n
+        return True
+
+    def planning_wind(self, profile: WindProfile, z_m, sink_rate_mps):
+        """Profile + current gust estimate decaying over the time to reach each altitude below z."""
+        g = self.gust_mps
+        if not np.any(g):
+            return profile
+        alt = np.union1d(profile.altitude_m, np.linspace(0.0, max(z_m, 1.0), 25))
+        base = profile(alt)
+        dt = np.maximum(z_m - alt, 0.0) / max(sink_rate_mps, 0.1)
+        decay = np.exp(-dt / self.s.gust_tau_s)
+        return WindProfile(alt, base[:, 0] + g[0] * decay, base[:, 1] + g[1] * decay)
