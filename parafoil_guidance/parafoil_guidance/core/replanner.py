@@ -15,24 +15,25 @@ from .wind_profile import WindProfile
 
 @dataclass
 class ReplanSettings:
-    period_s: float = 4.0            # replan period
+    period_s: float = 2.0            # replan period
     deviation_m: float = 12.0        # replan when this far from the reference
-    min_altitude_m: float = 25.0     # below this, keep tracking the last plan (plans degenerate)
+    min_altitude_m: float = 5.0      # below this, keep tracking the last plan (~1.5 s to touchdown)
     max_turn_rate_rps: float = 0.25  # planning bound (the vehicle can do more: margin for feedback)
     nodes: int = 40
-    final_approach_s: float = 10.0   # straight-ish final leg (GuidanceProblem.final_approach_s)
-    final_approach_turn_rate_rps: float = 0.05
+    final_approach_s: float = 4.0    # straight-ish final leg (GuidanceProblem.final_approach_s)
+    final_approach_turn_rate_rps: float = 0.1
     filter_tau_s: float = 3.0        # low-pass of the measured airspeed and sink rate
     target_x_m: float = 0.0
     target_y_m: float = 0.0
     target_heading_rad: float | None = None  # None: into the ground wind (or `fallback_heading_rad`)
     fallback_heading_rad: float = 0.0
     miss_weight: float = 100.0       # Weights.miss (per m)
-    heading_weight: float = 10.0     # Weights.heading (~per rad of final heading error)
+    heading_weight: float = 100.0    # Weights.heading (~per rad of final heading error); the paper's 10
+    # leaves the final heading to chance under gusts (campaign median 30 deg); 100 = 1 m per rad
     # energy margin: plans use this fraction less than the time left (the plan's sink rate is
     # raised to match), so a headwind gust that costs distance is recoverable; the excess shrinks
     # with the time to go (m x T) and each replan removes it
-    time_margin: float = 0.0
+    time_margin: float = 0.2
     time_margin_floor_s: float = 0.0  # no margin on the last this-many seconds
     # wind margin: plan against a wind stronger by this much (m/s, along the surface wind), so
     # plans keep the vehicle upwind; a gust that eats ground speed on the final leg into the wind is
