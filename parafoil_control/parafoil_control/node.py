@@ -1,0 +1,166 @@
+"""Control node: tracks the newest reference (MultiDOFJointTrajectory) at the navigation rate
+and publishes brake commands (sensor_msgs/JointState, stamped with the navigation sample).
+
+Fallbacks, all announced on /parafoil/control/diagnostics and in the log:
+* no reference yet, or the guidance silent for ``guidance_timeout_s`` (sim time): keep flying the
+  last plan while it is younger than ``stale_after_s`` and not finished, then HOMING (heading to
+  the target, the wind-blind safe law every parafoil GNC carries);
+* invalid navigation sample: hold the last finite command (never a NaN command).
+In lockstep runs the command for a sample waits (at most ``sync_timeout_s`` wall) for the
+guidance to acknowledge that sample, so it always uses the plan made from it.
+"""
+import math
+import time
+
+from parafoil_guidance.ros_interface import (
+    BRAKE_NAMES, TOPIC, declare, diagnostic_array, latched_qos, odometry_state, plan_from_trajectory, reliable_qos,
+    run_node, to_sec, to_stamp,
+)
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+
+from .core import ControllerGains, TrackingController
+
+
+def declare_gains(node):
+    d = ControllerGains()
+    return ControllerGains(
+        k_heading=declare(node, "k_heading", d.k_heading, "turn rate per rad of heading error (1/s)", 0.0, 10.0),
+        k_cross=declare(node, "k_cross", d.k_cross, "turn rate per m of cross-track error", 0.0, 1.0),
+        cross_sat_m=declare(node, "cross_sat_m", d.cross_sat_m, "cross-track error clip (m)", 0.1, 1000.0),
+        max_turn_rate_rps=declare(node, "max_turn_rate_rps", d.max_turn_rate_rps, "turn-rate authority", 0.01, 3.0),
+        k_along=declare(node, "k_along", d.k_along, "symmetric brake per m ahead", 0.0, 1.0),
+        k_along_i=declare(node, "k_along_i", d.k_along_i, "integral gain", 0.0, 1.0),
+        ds_trim=declare(node, "ds_trim", d.ds_trim, "nominal symmetric brake", 0.0, 1.0),
+        ds_max=declare(node, "ds_max", d.ds_max, "max symmetric brake while tracking", 0.0, 1.0),
+        flare_altitude_m=declare(node, "flare_altitude_m", d.flare_altitude_m, "flare below (m)", 0.0, 100.0),
+        flare_brake=declare(node, "flare_brake", d.flare_brake, "flare symmetric brake", 0.0, 1.0),
+    )
+
+
+class ControlNode(Node):
+    def __init__(self, context=None, parameter_overrides=None):
+        super().__init__("parafoil_control", context=context, parameter_overrides=parameter_overrides or [])
+        self.ctrl = TrackingController(declare_gains(self))
+        self.target = [declare(self, "target_x_m", 0.0, "target east (m)", -1e5, 1e5),
+                       declare(self, "target_y_m", 0.0, "target north (m)", -1e5, 1e5)]
+        self.guidance_timeout_s = declare(self, "guidance_timeout_s", 3.0, "guidance silent this long = lost "
+                                          "(sim s)", 0.1, 600.0)
+        self.stale_after_s = declare(self, "stale_after_s", 20.0, "fly a lost guidance's last plan this long "
+                                     "(sim s)", 0.0, 3600.0)
+        self.sync = declare(self, "sync_with_guidance", True, "wait for the guidance's acknowledgement of "
+                            "each sample (lockstep)")
+        self.sync_timeout_s = declare(self, "sync_timeout_s", 0.5, "max wall wait for that (s)", 0.0, 10.0)
+        from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import PointStamped
+        from nav_msgs.msg import Odometry
+        from sensor_msgs.msg import JointState
+        from trajectory_msgs.msg import MultiDOFJointTrajectory
+        self._JointState = JointState
+        self.pub_cmd = self.create_publisher(JointState, TOPIC["brake_cmd"], reliable_qos())
+        self.pub_diag = self.create_publisher(DiagnosticArray, TOPIC["control_diag"], reliable_qos())
+        self.create_subscription(Odometry, TOPIC["odom"], self._on_odom, reliable_qos())
+        self.create_subscription(MultiDOFJointTrajectory, TOPIC["trajectory"], self._on_traj, latched_qos())
+        self.create_subscription(DiagnosticArray, TOPIC["guidance_diag"], self._on_guidance, reliable_qos())
+        self.create_subscription(PointStamped, TOPIC["target"], self._on_target, reliable_qos())
+        self.plan = None
+        self.plan_received_t = None
+        self.guidance_stamp = -math.inf     # newest sample the guidance acknowledged
+        self.guidance_seen_t = None         # sim time of that acknowledgement
+        self.guidance_responsive = True
+        self.pending = None                 # odometry sample waiting for the guidance
+        self.pending_wall = 0.0
+        self.mode = "init"
+        self.last_diag_t = -math.inf
+        self.steps = 0
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.01, self._sync_watchdog, clock=self._steady)
+
+    def _on_target(self, msg):
+        if math.isfinite(msg.point.x) and math.isfinite(msg.point.y):
+            self.target = [float(msg.point.x), float(msg.point.y)]
+
+    def _on_traj(self, msg):
+        plan = plan_from_trajectory(msg)
+        if plan is None:
+            self.get_logger().warning("control: unusable trajectory ignored (empty, non-finite or unordered)")
+            return
+        self.plan = plan
+        self.plan_received_t = plan.t[0]
+
+    def _on_guidance(self, msg):
+        t = to_sec(msg.header.stamp)
+        self.guidance_stamp = max(self.guidance_stamp, t)
+        self.guidance_seen_t = t
+        if not self.guidance_responsive:
+            self.get_logger().info("control: guidance is back")
+        self.guidance_responsive = True
+        if self.pending is not None and t >= self.pending[0] - 1e-6:
+            self._control(self.pending)
+
+    def _on_odom(self, msg):
+        sample = odometry_state(msg)
+        if self.sync and self.guidance_responsive and self.guidance_stamp < sample[0] - 1e-6:
+            self.pending, self.pending_wall = sample, time.monotonic()
+            return
+        self._control(sample)
+
+    def _sync_watchdog(self):
+        if self.pending is not None and time.monotonic() - self.pending_wall > self.sync_timeout_s:
+            self.guidance_responsive = False
+            self.get_logger().warning(f"control: guidance did not answer within {self.sync_timeout_s} s wall; "
+                                      "not waiting for it until it speaks again")
+            self._control(self.pending)
+
+    def _guidance_lost(self, t):
+        return self.guidance_seen_t is None or t - self.guidance_seen_t > self.guidance_timeout_s
+
+    def _control(self, sample):
+        self.pending = None
+        t, pos, vel, heading, yaw_rate = sample
+        self.steps += 1
+        lost = self._guidance_lost(t)
+        plan_ok = self.plan is not None and (not lost or (t - self.plan_received_t <= self.stale_after_s
+                                                          and t <= self.plan.t[-1]))
+        if plan_ok:
+            mode = "track" if not lost else "track_last_plan"
+            cmd = self.ctrl.track(t, pos[0], pos[1], pos[2], heading, yaw_rate, self.plan.sample(t))
+        else:
+            mode = "homing"
+            bearing = math.atan2(self.target[1] - pos[1], self.target[0] - pos[0]) if all(
+                math.isfinite(v) for v in pos[:2]) else heading
+            cmd = self.ctrl.steer_heading(t, pos[2], heading, yaw_rate, bearing, mode="homing")
+        if cmd.mode in ("invalid_input",):
+            mode = "hold_invalid_nav"
+        left, right = cmd.left, cmd.right
+        if not (math.isfinite(left) and math.isfinite(right)):  # pragma: no cover - core guarantees finite
+            left, right = 0.0, 0.0
+        m = self._JointState()
+        m.header.stamp = to_stamp(t)
+        m.name = list(BRAKE_NAMES)
+        m.position = [float(left), float(right)]
+        self.pub_cmd.publish(m)
+        if mode != self.mode:
+            text = f"control: mode {self.mode} -> {mode} at t={t:.1f} s" + (
+                " (guidance lost: flying its last plan)" if mode == "track_last_plan" else
+                " (no usable reference: homing to the target)" if mode == "homing" else "")
+            if mode == "track":
+                self.get_logger().info(text)
+            else:
+                self.get_logger().warning(text)
+            self.mode = mode
+        if t - self.last_diag_t >= 1.0 or mode != "track":
+            self.last_diag_t = t
+            self.pub_diag.publish(diagnostic_array(
+                t, "parafoil/control", 0 if mode == "track" else 1, mode,
+                {"left": left, "right": right, "turn_rate_cmd_rps": cmd.turn_rate_cmd_rps,
+                 "turn_gain_identified": self.ctrl.map.k, "cmd_mode": cmd.mode}))
+
+
+def main(args=None):
+    return run_node(ControlNode, args, "control_node")
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(main())

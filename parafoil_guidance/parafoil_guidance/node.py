@@ -1,0 +1,159 @@
+"""Guidance node: replans with the SCP (core.Replanner: period/deviation triggers, warm start)
+and publishes the reference (nav_msgs/Path + trajectory_msgs/MultiDOFJointTrajectory) and
+diagnostics. The solver runs in a worker thread, off the executor, so subscriptions and
+parameter services stay responsive while it solves; only the newest navigation sample is kept.
+Every processed sample is acknowledged by a diagnostics message with the sample's stamp (the
+controller uses it to act on the newest plan in lockstep runs).
+"""
+import math
+import threading
+import time
+
+from rclpy.node import Node
+
+from .core import Replanner, ReplanSettings, ScpSettings
+from .ros_interface import (
+    TOPIC, declare, diagnostic_array, latched_qos, odometry_state, plan_msgs, reliable_qos, run_node,
+    wind_profile_from_msg,
+)
+
+
+def declare_replan_settings(node):
+    d = ReplanSettings()
+    heading = declare(node, "target_heading_rad", float("nan") if d.target_heading_rad is None else
+                      d.target_heading_rad, "landing heading (ENU rad); NaN = into the surface wind",
+                      allow_nan=True)
+    return ReplanSettings(
+        period_s=declare(node, "replan_period_s", d.period_s, "replan period (s)", 0.1, 60.0),
+        deviation_m=declare(node, "replan_deviation_m", d.deviation_m, "replan when this far off the plan", 0.5, 500.0),
+        min_altitude_m=declare(node, "min_replan_altitude_m", d.min_altitude_m, "no replans below (m)", 0.0, 500.0),
+        max_turn_rate_rps=declare(node, "max_turn_rate_rps", d.max_turn_rate_rps, "planning turn-rate bound",
+                                  0.01, 2.0),
+        nodes=declare(node, "nodes", d.nodes, "SCP nodes N", 3, 200),
+        final_approach_s=declare(node, "final_approach_s", d.final_approach_s, "final approach duration", 0.0, 120.0),
+        final_approach_turn_rate_rps=declare(node, "final_approach_turn_rate_rps", d.final_approach_turn_rate_rps,
+                                             "turn-rate bound on the final approach", 0.001, 2.0),
+        target_x_m=declare(node, "target_x_m", d.target_x_m, "target east (m, map)", -1e5, 1e5),
+        target_y_m=declare(node, "target_y_m", d.target_y_m, "target north (m, map)", -1e5, 1e5),
+        target_heading_rad=None if math.isnan(heading) else heading,
+        miss_weight=declare(node, "miss_weight", d.miss_weight, "cost per m of terminal miss", 1e-3, 1e6),
+        heading_weight=declare(node, "heading_weight", d.heading_weight, "cost per rad of final heading error",
+                               0.0, 1e6),
+        time_margin=declare(node, "time_margin", d.time_margin, "energy margin (fraction of time to go)", 0.0, 0.6),
+        estimate_gust=declare(node, "estimate_gust", d.estimate_gust, "plan with the in-flight gust estimate"),
+    )
+
+
+class GuidanceNode(Node):
+    def __init__(self, context=None, parameter_overrides=None):
+        super().__init__("parafoil_guidance", context=context, parameter_overrides=parameter_overrides or [])
+        settings = declare_replan_settings(self)
+        sd = ScpSettings()
+        scp = ScpSettings(
+            max_iterations=declare(self, "scp_max_iterations", sd.max_iterations, "SCP iteration cap", 1, 200),
+            time_budget_s=declare(self, "scp_time_budget_s", sd.time_budget_s, "SCP wall-time budget (s)", 0.001, 30.0))
+        self.replanner = Replanner(settings, scp)
+        from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import PointStamped
+        from nav_msgs.msg import Odometry, Path
+        from std_msgs.msg import Float64MultiArray
+        from trajectory_msgs.msg import MultiDOFJointTrajectory
+        self.pub_path = self.create_publisher(Path, TOPIC["path"], latched_qos())
+        self.pub_traj = self.create_publisher(MultiDOFJointTrajectory, TOPIC["trajectory"], latched_qos())
+        self.pub_diag = self.create_publisher(DiagnosticArray, TOPIC["guidance_diag"], reliable_qos())
+        self.create_subscription(Odometry, TOPIC["odom"], self._on_odom, reliable_qos())
+        self.create_subscription(Float64MultiArray, TOPIC["wind_profile"], self._on_wind, latched_qos())
+        self.create_subscription(PointStamped, TOPIC["target"], self._on_target, reliable_qos())
+        self.wind = None
+        self._cv = threading.Condition()
+        self._pending = None
+        self._stop = False
+        self.plans = 0
+        self._worker = threading.Thread(target=self._work, name="scp", daemon=True)
+        self._worker.start()
+        self.get_logger().info(f"guidance: SCP N={settings.nodes}, replan every {settings.period_s} s or "
+                               f"{settings.deviation_m} m off, target ({settings.target_x_m}, {settings.target_y_m})")
+
+    def _on_wind(self, msg):
+        try:
+            self.wind = wind_profile_from_msg(msg)
+            self.get_logger().info(f"guidance: wind profile with {len(self.wind.altitude_m)} levels received")
+        except ValueError as e:
+            self.get_logger().error(f"guidance: wind profile rejected: {e}")
+
+    def _on_target(self, msg):
+        x, y = msg.point.x, msg.point.y
+        if not (math.isfinite(x) and math.isfinite(y)):
+            self.get_logger().error("guidance: non-finite target ignored")
+            return
+        self.replanner.s.target_x_m, self.replanner.s.target_y_m = float(x), float(y)
+        self.replanner.t_last = -math.inf   # replan now
+        self.get_logger().info(f"guidance: new target ({x:.1f}, {y:.1f}) m")
+
+    def _on_odom(self, msg):
+        with self._cv:
+            self._pending = odometry_state(msg)
+            self._cv.notify()
+
+    def _work(self):
+        while True:
+            with self._cv:
+                while self._pending is None and not self._stop:
+                    self._cv.wait(0.5)
+                if self._stop:
+                    return
+                sample, self._pending = self._pending, None
+            try:
+                self._process(sample)
+            except Exception as e:  # never let a solver/numerics surprise kill the guidance thread
+                self.get_logger().error(f"guidance: replan failed: {type(e).__name__}: {e}")
+
+    def _process(self, sample):
+        t, pos, vel, heading, _ = sample
+        if self.wind is None:
+            self._diag(t, 1, "waiting for the wind profile", {})
+            return
+        w0 = time.perf_counter()
+        plan = self.replanner.update(t, pos, vel, heading, self.wind)
+        if plan is not None:
+            self.plans += 1
+            path, traj = plan_msgs(plan)
+            self.pub_traj.publish(traj)
+            self.pub_path.publish(path)
+            msg = (f"plan {self.plans} at t={t:.1f} s z={pos[2]:.0f} m: {plan.iterations} it, "
+                   f"{plan.solve_time_s * 1e3:.1f} ms, miss {plan.terminal_miss_m:.1f} m, {plan.status}")
+            if plan.status in ("converged", "max_iterations"):
+                self.get_logger().info(msg, throttle_duration_sec=10.0)
+            else:
+                self.get_logger().warning(msg)
+        p = self.replanner.plan
+        values = {"plans": self.plans, "new_plan": plan is not None, "processing_ms": (time.perf_counter() - w0) * 1e3}
+        if plan is not None:
+            values.update(iterations=plan.iterations, solve_time_ms=plan.solve_time_s * 1e3,
+                          iteration_times_ms=",".join(f"{x * 1e3:.2f}" for x in plan.iteration_times_s),
+                          cost=plan.cost, terminal_miss_m=plan.terminal_miss_m,
+                          terminal_heading_error_rad=plan.terminal_heading_error_rad, converged=plan.converged,
+                          status=plan.status)
+        if self.replanner.last_error:
+            values["last_error"] = self.replanner.last_error
+            self.replanner.last_error = ""
+        level, text = (0, "tracking plan") if p is not None else (1, "no plan yet")
+        self._diag(t, level, text, values)
+
+    def _diag(self, t, level, text, values):
+        self.pub_diag.publish(diagnostic_array(t, "parafoil/guidance", level, text, values))
+
+    def close(self):
+        with self._cv:
+            self._stop = True
+            self._cv.notify()
+        self._worker.join(timeout=2.0)
+
+
+def main(args=None):
+    return run_node(GuidanceNode, args, "guidance_node")
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(main())

@@ -1,0 +1,274 @@
+"""The node set's ROS interface, in one place: topic names, message <-> core conversions, and
+declared, validated parameters. Used by the guidance, control and sim nodes (the cores stay
+ROS-free).
+
+Frames (REP-103/105): world frame ``map`` = ENU with the target at the origin (x east, y north,
+z up = altitude above the landing site); body frame ``base_link`` = FLU. Heading = yaw, CCW from
+east. Units SI. Brake commands are normalised deflections in [0, 1].
+
+Topics
+  /clock                         rosgraph_msgs/Clock          sim time (sim node)
+  /parafoil/odom                 nav_msgs/Odometry            navigation solution (map -> base_link)
+  /parafoil/wind_profile         std_msgs/Float64MultiArray   wind the guidance may know: rows
+                                                              [altitude_m, east_mps, north_mps] (latched)
+  /parafoil/wind_truth           geometry_msgs/Vector3Stamped true local wind incl. gusts (analysis only)
+  /parafoil/touchdown            diagnostic_msgs/DiagnosticArray  landing result (latched)
+  /parafoil/brake_cmd            sensor_msgs/JointState       [left_brake, right_brake] positions 0..1,
+                                                              stamp = the odometry it answers
+  /parafoil/guidance/path        nav_msgs/Path                newest plan, for display
+  /parafoil/guidance/trajectory  trajectory_msgs/MultiDOFJointTrajectory  newest plan, timed reference
+                                 (translation, yaw, angular.z = turn-rate feedforward)
+  /parafoil/guidance/diagnostics diagnostic_msgs/DiagnosticArray  per navigation sample processed
+  /parafoil/target               geometry_msgs/PointStamped   new target (x, y in map; z ignored)
+  /parafoil/control/diagnostics  diagnostic_msgs/DiagnosticArray  controller mode (track / homing ...)
+"""
+import math
+
+import numpy as np
+
+TOPIC = {
+    "clock": "/clock",
+    "odom": "/parafoil/odom",
+    "wind_profile": "/parafoil/wind_profile",
+    "wind_truth": "/parafoil/wind_truth",
+    "touchdown": "/parafoil/touchdown",
+    "brake_cmd": "/parafoil/brake_cmd",
+    "path": "/parafoil/guidance/path",
+    "trajectory": "/parafoil/guidance/trajectory",
+    "guidance_diag": "/parafoil/guidance/diagnostics",
+    "target": "/parafoil/target",
+    "control_diag": "/parafoil/control/diagnostics",
+}
+WORLD_FRAME = "map"
+BODY_FRAME = "base_link"
+BRAKE_NAMES = ["left_brake", "right_brake"]
+
+
+def latched_qos():
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    return QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
+
+
+def reliable_qos(depth=50):
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    return QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
+
+
+# ---------------------------------------------------------------------------- time / geometry
+def to_sec(stamp):
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def to_stamp(t_s):
+    from builtin_interfaces.msg import Time
+    ns = int(round(t_s * 1e9))
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def yaw_quaternion(yaw):
+    from geometry_msgs.msg import Quaternion
+    return Quaternion(x=0.0, y=0.0, z=math.sin(yaw / 2.0), w=math.cos(yaw / 2.0))
+
+
+def quaternion_yaw(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def rpy_quaternion(roll, pitch, yaw):
+    from geometry_msgs.msg import Quaternion
+    cr, sr = math.cos(roll / 2), math.sin(roll / 2)
+    cp, sp = math.cos(pitch / 2), math.sin(pitch / 2)
+    cy, sy = math.cos(yaw / 2), math.sin(yaw / 2)
+    return Quaternion(w=cr * cp * cy + sr * sp * sy, x=sr * cp * cy - cr * sp * sy,
+                      y=cr * sp * cy + sr * cp * sy, z=cr * cp * sy - sr * sp * cy)
+
+
+# ---------------------------------------------------------------------------- odometry
+def odometry_msg(t_s, position, velocity_enu, heading, yaw_rate, roll=0.0, pitch=0.0):
+    """nav_msgs/Odometry: pose in map (ENU), twist in base_link (REP-105: child frame)."""
+    from nav_msgs.msg import Odometry
+    m = Odometry()
+    m.header.stamp = to_stamp(t_s)
+    m.header.frame_id = WORLD_FRAME
+    m.child_frame_id = BODY_FRAME
+    m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z = (float(v) for v in position)
+    m.pose.pose.orientation = rpy_quaternion(roll, pitch, heading)
+    # twist in the child frame, yaw-only rotation (horizontal FLU) is what a GNSS/INS reports here
+    c, s = math.cos(heading), math.sin(heading)
+    vx, vy, vz = (float(v) for v in velocity_enu)
+    m.twist.twist.linear.x = c * vx + s * vy
+    m.twist.twist.linear.y = -s * vx + c * vy
+    m.twist.twist.linear.z = vz
+    m.twist.twist.angular.z = float(yaw_rate)
+    return m
+
+
+def odometry_state(m):
+    """(t, position ENU, velocity ENU, heading, yaw rate) from nav_msgs/Odometry."""
+    p = m.pose.pose.position
+    heading = quaternion_yaw(m.pose.pose.orientation)
+    c, s = math.cos(heading), math.sin(heading)
+    lx, ly = m.twist.twist.linear.x, m.twist.twist.linear.y
+    vel = np.array([c * lx - s * ly, s * lx + c * ly, m.twist.twist.linear.z])
+    return to_sec(m.header.stamp), np.array([p.x, p.y, p.z]), vel, heading, m.twist.twist.angular.z
+
+
+# ---------------------------------------------------------------------------- wind profile
+def wind_profile_msg(profile):
+    from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+    m = Float64MultiArray()
+    n = len(profile.altitude_m)
+    m.layout.dim = [MultiArrayDimension(label="altitude", size=n, stride=3 * n),
+                    MultiArrayDimension(label="altitude_m,east_mps,north_mps", size=3, stride=3)]
+    m.data = np.stack([profile.altitude_m, profile.east_mps, profile.north_mps], axis=1).ravel().tolist()
+    return m
+
+
+def wind_profile_from_msg(m):
+    from .core import WindProfile
+    a = np.asarray(m.data, dtype=float)
+    if a.size == 0 or a.size % 3:
+        raise ValueError(f"wind profile: expected rows of 3 values, got {a.size} values")
+    a = a.reshape(-1, 3)
+    return WindProfile(a[:, 0], a[:, 1], a[:, 2])
+
+
+# ---------------------------------------------------------------------------- plans
+def plan_msgs(plan, stamp_s=None):
+    """(nav_msgs/Path, trajectory_msgs/MultiDOFJointTrajectory) of a core Plan."""
+    from builtin_interfaces.msg import Duration
+    from geometry_msgs.msg import PoseStamped, Transform, Twist
+    from nav_msgs.msg import Path
+    from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
+    t0 = float(plan.t[0])
+    stamp = to_stamp(t0 if stamp_s is None else stamp_s)
+    path = Path()
+    path.header.stamp, path.header.frame_id = stamp, WORLD_FRAME
+    traj = MultiDOFJointTrajectory()
+    traj.header.stamp, traj.header.frame_id = to_stamp(t0), WORLD_FRAME
+    traj.joint_names = [BODY_FRAME]
+    for k in range(len(plan.t)):
+        q = yaw_quaternion(float(plan.heading[k]))
+        ps = PoseStamped()
+        ps.header.stamp, ps.header.frame_id = to_stamp(float(plan.t[k])), WORLD_FRAME
+        ps.pose.position.x, ps.pose.position.y, ps.pose.position.z = (float(plan.x[k]), float(plan.y[k]),
+                                                                      float(plan.z[k]))
+        ps.pose.orientation = q
+        path.poses.append(ps)
+        pt = MultiDOFJointTrajectoryPoint()
+        tr = Transform()
+        tr.translation.x, tr.translation.y, tr.translation.z = ps.pose.position.x, ps.pose.position.y, \
+            ps.pose.position.z
+        tr.rotation = q
+        tw = Twist()
+        tw.angular.z = float(plan.turn_rate[min(k, len(plan.turn_rate) - 1)])
+        tw.linear.x = float(plan.airspeed[k]) if len(plan.airspeed) > k else 0.0
+        pt.transforms, pt.velocities = [tr], [tw]
+        dt = float(plan.t[k]) - t0
+        ns = int(round(dt * 1e9))
+        pt.time_from_start = Duration(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+        traj.points.append(pt)
+    return path, traj
+
+
+def plan_from_trajectory(m):
+    """A core Plan (for Plan.sample) from trajectory_msgs/MultiDOFJointTrajectory; None if unusable."""
+    from .core import Plan
+    if not m.points:
+        return None
+    t0 = to_sec(m.header.stamp)
+    t = np.array([t0 + to_sec(p.time_from_start) for p in m.points])
+    tr = [p.transforms[0] if p.transforms else None for p in m.points]
+    if any(x is None for x in tr) or len(t) < 2 or np.any(np.diff(t) <= 0):
+        return None
+    x = np.array([a.translation.x for a in tr])
+    y = np.array([a.translation.y for a in tr])
+    z = np.array([a.translation.z for a in tr])
+    heading = np.unwrap([quaternion_yaw(a.rotation) for a in tr])
+    rate = np.array([p.velocities[0].angular.z if p.velocities else 0.0 for p in m.points])
+    air = np.array([p.velocities[0].linear.x if p.velocities else 0.0 for p in m.points])
+    arrays = (t, x, y, z, heading, rate)
+    if not all(np.all(np.isfinite(a)) for a in arrays):
+        return None
+    return Plan(t=t, x=x, y=y, z=z, heading=heading, turn_rate=rate[:-1], airspeed=air, status="from_msg")
+
+
+# ---------------------------------------------------------------------------- diagnostics
+def diagnostic_array(t_s, name, level, message, values: dict, hardware_id="parafoil"):
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+    a = DiagnosticArray()
+    a.header.stamp = to_stamp(t_s)
+    st = DiagnosticStatus(level=bytes([level]), name=name, message=message, hardware_id=hardware_id)
+    st.values = [KeyValue(key=str(k), value=(f"{v:.6g}" if isinstance(v, float) else str(v)))
+                 for k, v in values.items()]
+    a.status = [st]
+    return a
+
+
+def diagnostic_values(a):
+    if not a.status:
+        return {}
+    return {kv.key: kv.value for kv in a.status[0].values}
+
+
+# ---------------------------------------------------------------------------- parameters
+class ParameterError(ValueError):
+    """A parameter value was rejected at start."""
+
+
+def declare(node, name, default, description, low=None, high=None, choices=None, allow_nan=False):
+    """Declare a parameter with a description and range; check the (possibly overridden) value."""
+    from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+    desc = ParameterDescriptor(description=description)
+    if low is not None and high is not None:
+        if isinstance(default, bool):
+            pass
+        elif isinstance(default, int):
+            desc.integer_range = [IntegerRange(from_value=int(low), to_value=int(high), step=0)]
+        elif isinstance(default, float):
+            desc.floating_point_range = [FloatingPointRange(from_value=float(low), to_value=float(high), step=0.0)]
+    if choices:
+        desc.additional_constraints = f"one of {list(choices)}"
+    try:
+        value = node.declare_parameter(name, default, desc).value
+    except Exception as e:  # rclpy raises InvalidParameterValueException / InvalidParameterTypeException
+        raise ParameterError(f"parameter '{name}': {e}") from e
+    if isinstance(default, float) and isinstance(value, int) and not isinstance(value, bool):
+        value = float(value)
+    if type(value) is not type(default):
+        raise ParameterError(f"parameter '{name}' must be {type(default).__name__} (got {value!r})")
+    if isinstance(value, float) and not math.isfinite(value) and not (allow_nan and math.isnan(value)):
+        raise ParameterError(f"parameter '{name}' must be finite (got {value})")
+    if low is not None and not isinstance(value, (bool, str)) and not (low <= value <= high):
+        raise ParameterError(f"parameter '{name}' = {value} is out of range [{low}, {high}]")
+    if choices and value not in choices:
+        raise ParameterError(f"parameter '{name}' = {value!r} is not one of {list(choices)}")
+    return value
+
+
+def run_node(factory, args=None, name="node"):
+    """main() body shared by the nodes: init, spin, clean shutdown on SIGINT/SIGTERM; a rejected
+    parameter prints one clear line and exits 2."""
+    import sys
+
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = factory()
+        rclpy.spin(node)
+    except ParameterError as e:
+        print(f"[{name}] invalid parameter: {e}", file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            close = getattr(node, "close", None)
+            if close:
+                close()
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return getattr(node, "exit_code", 0)

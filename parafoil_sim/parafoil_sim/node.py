@@ -1,0 +1,192 @@
+"""Truth-plant node: steps the 6-DOF plant, owns /clock, publishes navigation, the known wind
+profile, the true local wind and the touchdown result; takes brake commands.
+
+Stepping is event-driven (never blocks the executor, so it also runs in a single-process
+composition): after publishing navigation for time t it waits for the brake command stamped t
+(lockstep) and then advances one navigation period. ``rate_factor`` 0 = as fast as the other
+nodes answer; R > 0 = R x real time. If no command arrives within ``lockstep_timeout_s`` of wall
+time, the last command is held and the sim advances anyway (and says so): a dead controller
+never freezes the simulation.
+"""
+import math
+import time
+
+from parafoil_guidance.ros_interface import (
+    BRAKE_NAMES, TOPIC, declare, diagnostic_array, latched_qos, odometry_msg, reliable_qos, run_node, to_sec,
+    to_stamp, wind_profile_msg,
+)
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+
+from .core.closed_loop import Scenario, build_sim, known_wind, truth_wind
+
+
+def declare_scenario(node):
+    """Scenario parameters (the same fields as core.closed_loop.Scenario)."""
+    d = Scenario()
+    return Scenario(
+        seed=declare(node, "seed", d.seed, "turbulence / noise seed", 0, 2 ** 31 - 1),
+        vehicle=declare(node, "vehicle", d.vehicle, "vehicle parameter set", choices=("snowflake", "heavy")),
+        mass_factor=declare(node, "mass_factor", d.mass_factor, "payload mass scale", 0.5, 2.0),
+        x_m=declare(node, "initial_x_m", 350.0, "release east of the target (m)", -2e4, 2e4),
+        y_m=declare(node, "initial_y_m", 120.0, "release north of the target (m)", -2e4, 2e4),
+        z_m=declare(node, "initial_z_m", 500.0, "release altitude above the target (m)", 20.0, 1e4),
+        heading_rad=declare(node, "initial_heading_rad", 2.0, "heading at release, CCW from east", -10.0, 10.0),
+        wind_speed_mps=declare(node, "wind_speed_10m_mps", 2.5, "mean wind at 10 m (m/s)", 0.0, 30.0),
+        wind_from_rad=declare(node, "wind_from_rad", 0.0, "direction the wind blows FROM (ENU rad)", -10.0, 10.0),
+        shear_exponent=declare(node, "shear_exponent", d.shear_exponent, "power-law shear exponent", 0.0, 0.6),
+        veer_rad_per_km=declare(node, "veer_rad_per_km", d.veer_rad_per_km, "wind veer with altitude", -3.0, 3.0),
+        turbulence=declare(node, "turbulence", d.turbulence, "MIL-F-8785C level",
+                           choices=("none", "light", "moderate", "severe")),
+        nav_position_std_m=declare(node, "nav_position_std_m", 0.0, "navigation position noise (m)", 0.0, 50.0),
+        nav_velocity_std_mps=declare(node, "nav_velocity_std_mps", 0.0, "navigation velocity noise", 0.0, 5.0),
+        nav_heading_std_rad=declare(node, "nav_heading_std_rad", 0.0, "navigation heading noise", 0.0, 0.5),
+        forecast_random_mps=declare(node, "forecast_random_mps", 0.0, "random error of the known wind", 0.0, 10.0),
+    )
+
+
+class SimNode(Node):
+    def __init__(self, context=None, parameter_overrides=None):
+        super().__init__("parafoil_sim", context=context, parameter_overrides=parameter_overrides or [])
+        self.scn = declare_scenario(self)
+        self.nav_rate_hz = declare(self, "nav_rate_hz", 10.0, "navigation / control period (Hz)", 1.0, 100.0)
+        self.rate_factor = declare(self, "rate_factor", 0.0, "x real time; 0 = as fast as possible", 0.0, 1000.0)
+        self.lockstep_timeout_s = declare(self, "lockstep_timeout_s", 1.0,
+                                          "wall time to wait for a brake command before holding the last", 0.01, 60.0)
+        self.max_time_s = declare(self, "max_time_s", 1500.0, "end the run after this sim time", 1.0, 1e5)
+        self.exit_on_touchdown = declare(self, "exit_on_touchdown", False, "stop spinning after touchdown")
+        self.truth = truth_wind(self.scn)
+        self.known = known_wind(self.scn, self.truth)
+        self.sim = build_sim(self.scn, self.truth)
+        from parafoil_guidance.core import Replanner, ReplanSettings
+        self.psi_f = Replanner(ReplanSettings()).target_heading(self.known)
+        from rosgraph_msgs.msg import Clock as ClockMsg
+        from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import Vector3Stamped
+        from nav_msgs.msg import Odometry
+        from sensor_msgs.msg import JointState
+        from std_msgs.msg import Float64MultiArray
+        self._ClockMsg, self._Vec = ClockMsg, Vector3Stamped
+        self.pub_clock = self.create_publisher(ClockMsg, TOPIC["clock"], 10)
+        self.pub_odom = self.create_publisher(Odometry, TOPIC["odom"], reliable_qos())
+        self.pub_wind = self.create_publisher(Float64MultiArray, TOPIC["wind_profile"], latched_qos())
+        self.pub_wind_truth = self.create_publisher(Vector3Stamped, TOPIC["wind_truth"], reliable_qos())
+        self.pub_td = self.create_publisher(DiagnosticArray, TOPIC["touchdown"], latched_qos())
+        self.create_subscription(JointState, TOPIC["brake_cmd"], self._on_brakes, reliable_qos())
+        self.command = (0.0, 0.0)
+        self.awaiting_stamp = None
+        self.ready = False
+        self.wall_published = None
+        self.t_wall0 = None
+        self.held_steps = 0
+        self.done = False
+        self.exit_code = 0
+        self.pub_wind.publish(wind_profile_msg(self.known))
+        self._publish_clock(0.0)
+        self.get_logger().info(
+            f"sim: {self.scn.vehicle} from ({self.scn.x_m:.0f}, {self.scn.y_m:.0f}, {self.scn.z_m:.0f}) m ENU, wind "
+            f"{self.scn.wind_speed_mps} m/s at 10 m from {math.degrees(self.scn.wind_from_rad):.0f} deg, "
+            f"{self.scn.turbulence} turbulence, seed {self.scn.seed}, rate factor {self.rate_factor or 'max'}")
+        # wall-clock watchdog: kicks off the run, paces rate_factor > 0, enforces the lockstep timeout
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.timer = self.create_timer(0.005, self._watchdog, clock=self._steady)
+        self._started = False
+
+    # ------------------------------------------------------------------ stepping
+    def _publish_clock(self, t):
+        m = self._ClockMsg()
+        m.clock = to_stamp(t)
+        self.pub_clock.publish(m)
+
+    def _publish_nav(self):
+        nav = self.sim.nav()
+        t = self.sim.t
+        self._publish_clock(t)
+        self.pub_odom.publish(odometry_msg(t, nav.position_m, nav.velocity_mps, nav.heading_rad, nav.yaw_rate_rps,
+                                           nav.roll_rad, nav.pitch_rad))
+        w = self.sim.truth()["wind_mps"]
+        v = self._Vec()
+        v.header.stamp, v.header.frame_id = to_stamp(t), "map"
+        v.vector.x, v.vector.y, v.vector.z = float(w[0]), float(w[1]), float(w[2])
+        self.pub_wind_truth.publish(v)
+        self.awaiting_stamp = t
+        self.wall_published = time.monotonic()
+
+    def _on_brakes(self, msg):
+        try:
+            pos = dict(zip(msg.name, msg.position))
+            left, right = float(pos[BRAKE_NAMES[0]]), float(pos[BRAKE_NAMES[1]])
+        except (KeyError, ValueError, TypeError):
+            self.get_logger().warning("brake_cmd without left_brake/right_brake ignored", throttle_duration_sec=5.0)
+            return
+        if math.isfinite(left) and math.isfinite(right):
+            self.command = (left, right)
+        else:
+            self.get_logger().warning("non-finite brake command ignored (holding last)", throttle_duration_sec=5.0)
+        if self.awaiting_stamp is not None and to_sec(msg.header.stamp) >= self.awaiting_stamp - 1e-6:
+            self.ready = True
+            self._try_advance()
+
+    def _try_advance(self):
+        """Step when the command for the current sample is in (or timed out) and pacing allows."""
+        if self.done or self.awaiting_stamp is None or not self.ready:
+            return
+        if self.rate_factor > 0.0 and time.monotonic() - self.t_wall0 < self.sim.t / self.rate_factor:
+            return  # the watchdog retries when real time has caught up
+        self.awaiting_stamp, self.ready = None, False
+        self.sim.step(self.command[0], self.command[1], 1.0 / self.nav_rate_hz)
+        if self.sim.touchdown is not None or self.sim.t >= self.max_time_s:
+            self._finish()
+            return
+        self._publish_nav()
+
+    def _watchdog(self):
+        if self.done:
+            return
+        if not self._started:
+            self._started = True
+            self.t_wall0 = time.monotonic()
+            self._publish_nav()
+            return
+        if self.awaiting_stamp is not None and not self.ready and \
+                time.monotonic() - self.wall_published > self.lockstep_timeout_s:
+            self.held_steps += 1
+            self.get_logger().warning(f"no brake command for t={self.awaiting_stamp:.1f} s within "
+                                      f"{self.lockstep_timeout_s} s wall: holding the last command",
+                                      throttle_duration_sec=5.0)
+            self.ready = True
+        self._try_advance()
+
+    def _finish(self):
+        self.done = True
+        self.timer.cancel()
+        td = self.sim.touchdown
+        tr = self.sim.truth()
+        pos, vel, head = (td.position_m, td.velocity_mps, td.heading_rad) if td else (
+            tr["position_m"], tr["velocity_mps"], tr["heading_rad"])
+        herr = abs(math.degrees((head - self.psi_f + math.pi) % (2 * math.pi) - math.pi))
+        values = {"t_s": float(self.sim.t), "x_m": float(pos[0]), "y_m": float(pos[1]),
+                  "miss_m": float(math.hypot(pos[0], pos[1])), "heading_error_deg": float(herr),
+                  "touchdown_vertical_mps": float(-vel[2]), "touchdown_horizontal_mps": float(math.hypot(vel[0], vel[1])),
+                  "held_steps": self.held_steps, "seed": self.scn.seed}
+        self._publish_clock(self.sim.t)
+        level, text = (0, "touchdown") if td else (2, "timeout before touchdown")
+        self.pub_td.publish(diagnostic_array(self.sim.t, "parafoil/touchdown", level, text, values))
+        self.result = values
+        self.get_logger().info(f"{text} at t={self.sim.t:.1f} s: miss {values['miss_m']:.2f} m, heading error "
+                               f"{herr:.1f} deg, vertical {values['touchdown_vertical_mps']:.2f} m/s")
+        if self.exit_on_touchdown:
+            # give subscribers (recorder, launcher) a moment to receive the latched result
+            self.create_timer(0.3, self._exit, clock=self._steady)
+
+    def _exit(self):
+        raise SystemExit(0)
+
+
+def main(args=None):
+    return run_node(SimNode, args, "sim_node")
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(main())

@@ -1,0 +1,75 @@
+"""Recorder node: every topic of the run into a rosbag2-compatible MCAP bag (core/bag.py).
+
+`ros2 run parafoil_sim recorder --ros-args -p output:=runs/x/bag -p use_sim_time:=true`
+Topics are discovered every ``discovery_period_s`` (wall); subscriptions are raw (CDR bytes as
+received, nothing re-serialized) with the publishers' durability, so latched topics (wind profile,
+plans, touchdown) are caught even when they were published before the recorder started.
+SIGINT/SIGTERM (or node shutdown) close the bag properly: summary, footer, metadata.yaml.
+"""
+import importlib
+import os
+
+from parafoil_guidance.ros_interface import declare, run_node
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+from .core.bag import BagWriter
+
+
+def message_class(type_name):
+    pkg, _, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.msg"), name)
+
+
+class RecorderNode(Node):
+    def __init__(self, context=None, parameter_overrides=None):
+        super().__init__("parafoil_recorder", context=context, parameter_overrides=parameter_overrides or [])
+        out = declare(self, "output", "bag", "bag directory to create (must not exist or be empty)")
+        period = declare(self, "discovery_period_s", 0.2, "topic discovery period (wall s)", 0.01, 10.0)
+        self.writer = BagWriter(os.path.abspath(out))
+        self.subs = {}
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(period, self._discover, clock=self._steady)
+        self._discover()
+        self.get_logger().info(f"recorder: writing {self.writer.dir}")
+
+    def _discover(self):
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self.subs or not types or topic.startswith("/rosout") or topic == "/parameter_events":
+                continue
+            type_name = types[0]
+            try:
+                cls = message_class(type_name)
+            except (ImportError, AttributeError, ValueError):
+                self.get_logger().warning(f"recorder: cannot import {type_name}; {topic} not recorded")
+                self.subs[topic] = None
+                continue
+            infos = self.get_publishers_info_by_topic(topic)
+            if not infos:
+                continue
+            qos = [i.qos_profile for i in infos]
+            latched = any(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in qos)
+            reliable = all(q.reliability == ReliabilityPolicy.RELIABLE for q in qos)
+            sub_qos = QoSProfile(depth=1000,
+                                 durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE,
+                                 reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT)
+            self.writer.add_topic(topic, type_name, qos)
+            self.subs[topic] = self.create_subscription(cls, topic, lambda data, t=topic: self._on_msg(t, data),
+                                                        sub_qos, raw=True)
+
+    def _on_msg(self, topic, data):
+        self.writer.write(topic, data, self.get_clock().now().nanoseconds)
+
+    def close(self):
+        self.writer.close()
+        self.get_logger().info(f"recorder: closed {self.writer.dir} with {self.writer.message_count} messages")
+
+
+def main(args=None):
+    return run_node(RecorderNode, args, "recorder")
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(main())
