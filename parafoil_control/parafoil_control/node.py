@@ -13,8 +13,17 @@ import math
 import time
 
 from parafoil_guidance.ros_interface import (
-    BRAKE_NAMES, TOPIC, declare, diagnostic_array, latched_qos, odometry_state, plan_from_trajectory, reliable_qos,
-    run_node, to_sec, to_stamp,
+    BRAKE_NAMES,
+    TOPIC,
+    declare,
+    diagnostic_array,
+    latched_qos,
+    odometry_state,
+    plan_from_trajectory,
+    reliable_qos,
+    run_node,
+    to_sec,
+    to_stamp,
 )
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node

@@ -13,7 +13,14 @@ from rclpy.node import Node
 
 from .core import Replanner, ReplanSettings, ScpSettings
 from .ros_interface import (
-    TOPIC, declare, diagnostic_array, latched_qos, odometry_state, plan_msgs, reliable_qos, run_node,
+    TOPIC,
+    declare,
+    diagnostic_array,
+    latched_qos,
+    odometry_state,
+    plan_msgs,
+    reliable_qos,
+    run_node,
     wind_profile_from_msg,
 )
 

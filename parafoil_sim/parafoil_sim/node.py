@@ -12,8 +12,17 @@ import math
 import time
 
 from parafoil_guidance.ros_interface import (
-    BRAKE_NAMES, TOPIC, declare, diagnostic_array, latched_qos, odometry_msg, reliable_qos, run_node, to_sec,
-    to_stamp, wind_profile_msg,
+    BRAKE_NAMES,
+    TOPIC,
+    declare,
+    diagnostic_array,
+    latched_qos,
+    odometry_msg,
+    reliable_qos,
+    run_node,
+    to_sec,
+    to_stamp,
+    wind_profile_msg,
 )
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -60,10 +69,10 @@ class SimNode(Node):
         self.sim = build_sim(self.scn, self.truth)
         from parafoil_guidance.core import Replanner, ReplanSettings
         self.psi_f = Replanner(ReplanSettings()).target_heading(self.known)
-        from rosgraph_msgs.msg import Clock as ClockMsg
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import Vector3Stamped
         from nav_msgs.msg import Odometry
+        from rosgraph_msgs.msg import Clock as ClockMsg
         from sensor_msgs.msg import JointState
         from std_msgs.msg import Float64MultiArray
         self._ClockMsg, self._Vec = ClockMsg, Vector3Stamped
@@ -167,7 +176,8 @@ class SimNode(Node):
         herr = abs(math.degrees((head - self.psi_f + math.pi) % (2 * math.pi) - math.pi))
         values = {"t_s": float(self.sim.t), "x_m": float(pos[0]), "y_m": float(pos[1]),
                   "miss_m": float(math.hypot(pos[0], pos[1])), "heading_error_deg": float(herr),
-                  "touchdown_vertical_mps": float(-vel[2]), "touchdown_horizontal_mps": float(math.hypot(vel[0], vel[1])),
+                  "touchdown_vertical_mps": float(-vel[2]),
+                  "touchdown_horizontal_mps": float(math.hypot(vel[0], vel[1])),
                   "held_steps": self.held_steps, "seed": self.scn.seed}
         self._publish_clock(self.sim.t)
         level, text = (0, "touchdown") if td else (2, "timeout before touchdown")
