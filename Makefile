@@ -24,7 +24,7 @@ $(BUILD_STAMP): $(DEPS_STAMP) $(PKG_META)
 
 # The main job: a full simulated landing (see README).
 land: setup
-	source env.sh && python -m parafoil_sim.land
+	source env.sh && ros2 run parafoil_sim land
 
 # The whole suite: lint + ROS-free unit tests + in-process node/integration tests.
 test: setup

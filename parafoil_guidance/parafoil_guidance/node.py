@@ -60,6 +60,8 @@ class GuidanceNode(Node):
             max_iterations=declare(self, "scp_max_iterations", sd.max_iterations, "SCP iteration cap", 1, 200),
             time_budget_s=declare(self, "scp_time_budget_s", sd.time_budget_s, "SCP wall-time budget (s)", 0.001, 30.0))
         self.replanner = Replanner(settings, scp)
+        self.wind_wait_s = declare(self, "wind_wait_s", 1.0, "wall time to wait for the wind profile on a sample", 0.0,
+                                   60.0)
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import PointStamped
         from nav_msgs.msg import Odometry, Path
@@ -117,6 +119,9 @@ class GuidanceNode(Node):
 
     def _process(self, sample):
         t, pos, vel, heading, _ = sample
+        t_wait = time.monotonic()
+        while self.wind is None and time.monotonic() - t_wait < self.wind_wait_s:
+            time.sleep(0.005)   # the latched profile is usually in flight while the first sample arrives
         if self.wind is None:
             self._diag(t, 1, "waiting for the wind profile", {})
             return

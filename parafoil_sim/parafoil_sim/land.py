@@ -1,47 +1,182 @@
-"""`make land`: fly the default mission to touchdown and write runs/<run id>/.
+"""`make land` / `ros2 run parafoil_sim land`: fly the default mission through the ROS node set.
 
-Until the ROS node set exists (issue 6) this is the most complete flight: the ROS-free closed
-loop (6-DOF plant + Dryden light turbulence + SCP replanning guidance + tracking control).
-Writes summary.json and flight.png, points runs/latest at it, prints the landing summary.
+Starts the recorder, guidance, control and sim nodes as separate `ros2 run` processes on sim
+time (the sim owns /clock), flies to touchdown, stops them cleanly (SIGINT, then SIGTERM/SIGKILL
+if they hang), and writes runs/<run id>/: bag/ (rosbag2 MCAP), summary.json, report.png and one
+log per node; runs/latest points to it. The last line printed is the summary as JSON.
+``--in-process`` flies the ROS-free closed loop instead (no ROS, same plant and cores).
 """
 import argparse
 import datetime
 import json
 import os
+import random
+import shutil
+import signal
+import subprocess
 import sys
+import time
 
-from .core.closed_loop import Scenario, run
-from .core.plots import flight_plots
+
+def _share(pkg):
+    from ament_index_python.packages import get_package_share_directory
+    return get_package_share_directory(pkg)
+
+
+def _ros2():
+    exe = shutil.which("ros2")
+    if exe is None:
+        raise SystemExit("land: no `ros2` on PATH (source env.sh first)")
+    return exe
+
+
+def _latest(runs_dir, run_id):
+    latest = os.path.join(runs_dir, "latest")
+    if os.path.islink(latest) or os.path.exists(latest):
+        os.remove(latest)
+    os.symlink(run_id, latest)
+
+
+def fly_ros(out, seed, timeout_s, extra_sim=()):
+    env = dict(os.environ)
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    env["ROS_DOMAIN_ID"] = str(random.Random(os.getpid() ^ int(time.time())).randint(1, 101))
+    env["PYTHONUNBUFFERED"] = "1"
+    ros2 = _ros2()
+    procs = {}
+
+    def start(name, pkg, exe, *ros_args):
+        log = open(os.path.join(out, f"{name}.log"), "w")
+        procs[name] = (subprocess.Popen([ros2, "run", pkg, exe, "--ros-args", *ros_args], env=env, stdout=log,
+                                        stderr=subprocess.STDOUT, start_new_session=True), log)
+
+    sim_time = ("-p", "use_sim_time:=true")
+    start("recorder", "parafoil_sim", "recorder", "-p", f"output:={os.path.join(out, 'bag')}", *sim_time)
+    start("guidance", "parafoil_guidance", "guidance_node", "--params-file",
+          os.path.join(_share("parafoil_guidance"), "config", "guidance.yaml"), *sim_time)
+    start("control", "parafoil_control", "control_node", "--params-file",
+          os.path.join(_share("parafoil_control"), "config", "control.yaml"), *sim_time)
+    _wait_for_subscribers(env, timeout_s=20.0)
+    t0 = time.monotonic()
+    sim_yaml = os.path.join(_share("parafoil_sim"), "config", "sim.yaml")
+    start("sim", "parafoil_sim", "sim_node", "--params-file", sim_yaml,
+          "-p", f"seed:={seed}", "-p", "exit_on_touchdown:=true", "-p", "start_when_subscribers:=3", *extra_sim)
+    rc = None
+    try:
+        while time.monotonic() - t0 < timeout_s:
+            rc = procs["sim"][0].poll()
+            if rc is not None:
+                break
+            dead = [n for n, (p, _) in procs.items() if p.poll() is not None and n != "sim"]
+            if dead:
+                print(f"land: {', '.join(dead)} exited early (see {out}/<node>.log)", file=sys.stderr)
+                break
+            time.sleep(0.05)
+    except KeyboardInterrupt:
+        print("land: interrupted, stopping the nodes", file=sys.stderr)
+    flight_wall = time.monotonic() - t0
+    time.sleep(0.3)  # the recorder receives the latched touchdown
+    for name in ("sim", "control", "guidance", "recorder"):
+        _stop(procs[name][0])
+    for p, log in procs.values():
+        log.close()
+    return rc, flight_wall, {n: p.returncode for n, (p, _) in procs.items()}
+
+
+def _wait_for_subscribers(env, timeout_s):
+    """Start the sim only when guidance, control and recorder listen (no lost first messages)."""
+    os.environ["ROS_DOMAIN_ID"] = env["ROS_DOMAIN_ID"]
+    import rclpy
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=int(env["ROS_DOMAIN_ID"]))
+    node = rclpy.create_node("parafoil_land_launcher", context=ctx)
+    t0 = time.monotonic()
+    try:
+        while time.monotonic() - t0 < timeout_s:
+            names = set(node.get_node_names())
+            if {"parafoil_guidance", "parafoil_control", "parafoil_recorder"} <= names and \
+                    node.count_subscribers("/parafoil/odom") >= 2:
+                time.sleep(0.3)
+                return
+            time.sleep(0.05)
+        print("land: nodes did not come up within 20 s; starting the sim anyway", file=sys.stderr)
+    finally:
+        node.destroy_node()
+        ctx.try_shutdown()
+
+
+def _stop(p, grace_s=5.0):
+    if p.poll() is not None:
+        return
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+        try:
+            os.killpg(p.pid, sig)
+        except ProcessLookupError:
+            return
+        try:
+            p.wait(timeout=grace_s)
+            return
+        except subprocess.TimeoutExpired:
+            continue
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="land", description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--guidance", choices=("scp", "em"), default="scp")
     ap.add_argument("--runs-dir", default=os.path.join(os.environ.get("PARAFOIL_ROOT", "."), "runs"))
+    ap.add_argument("--timeout", type=float, default=300.0, help="wall-time limit of the flight (s)")
+    ap.add_argument("--in-process", action="store_true", help="ROS-free closed loop instead of the node set")
     args = ap.parse_args(argv)
-    run_id = datetime.datetime.now().strftime("%Y%m%d-%H%M%S") + f"-{args.guidance}-s{args.seed}"
+    run_id = datetime.datetime.now().strftime("%Y%m%d-%H%M%S") + f"-s{args.seed}" + ("-noros" if args.in_process
+                                                                                      else "")
     out = os.path.join(args.runs_dir, run_id)
     os.makedirs(out, exist_ok=True)
-    scn = Scenario(seed=args.seed, guidance=args.guidance, x_m=350.0, y_m=120.0, z_m=500.0, heading_rad=2.0,
-                   wind_speed_mps=2.5, wind_from_rad=0.0)
-    print(f"land: flying {args.guidance} from ({scn.x_m:.0f}, {scn.y_m:.0f}, {scn.z_m:.0f}) m ENU, wind "
-          f"{scn.wind_speed_mps} m/s at 10 m (1/7 power-law shear), MIL-F-8785C {scn.turbulence} turbulence",
-          flush=True)
+    if args.in_process:
+        return _land_in_process(args, out, run_id)
+    print(f"land: flying the default mission (parafoil_sim/config/sim.yaml, seed {args.seed}) through 4 ROS "
+          f"processes; logs and bag in {out}", flush=True)
+    w0 = time.monotonic()
+    rc, flight_wall, codes = fly_ros(out, args.seed, args.timeout)
+    from .core.bag import BagError
+    from .report import report
+    try:
+        summary, _ = report(os.path.join(out, "bag"), out)
+    except BagError as e:
+        print(f"land: no usable bag: {e}", file=sys.stderr)
+        return 1
+    bag_bytes = sum(os.path.getsize(os.path.join(out, "bag", f)) for f in os.listdir(os.path.join(out, "bag")))
+    summary.update(run_id=run_id, wall_time_s=round(flight_wall, 3), total_wall_time_s=round(time.monotonic() - w0, 3),
+                   real_time_factor=round(summary["flight_time_s"] / flight_wall, 2) if flight_wall > 0 else None,
+                   bag_size_bytes=bag_bytes, exit_codes=codes, seed=args.seed)
+    with open(os.path.join(out, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=1)
+    _latest(args.runs_dir, run_id)
+    ok = rc == 0 and "miss_m" in summary and summary.get("touchdown") == "touchdown"
+    print(f"land: {summary.get('touchdown')} after {summary['flight_time_s']:.1f} s sim in {flight_wall:.1f} s wall "
+          f"(x{summary['real_time_factor']}): miss {summary.get('miss_m', float('nan')):.2f} m, heading error "
+          f"{summary.get('heading_error_deg', float('nan')):.1f} deg, vertical "
+          f"{summary.get('touchdown_vertical_mps', float('nan')):.2f} m/s; {summary['plans']} plans, median solve "
+          f"{summary.get('solve_time_ms_median', float('nan')):.1f} ms; bag {bag_bytes / 1e6:.1f} MB")
+    print(f"land: {out}/ (bag/, summary.json, report.png, *.log); runs/latest -> {run_id}; replay with "
+          f"`ros2 run parafoil_sim replay {out}/bag`")
+    print(json.dumps({k: summary.get(k) for k in ("miss_m", "heading_error_deg", "flight_time_s", "wall_time_s",
+                                                   "real_time_factor", "bag_size_bytes")}))
+    return 0 if ok else 1
+
+
+def _land_in_process(args, out, run_id):
+    from .core.closed_loop import Scenario, run
+    from .core.plots import flight_plots
+    scn = Scenario(seed=args.seed, x_m=350.0, y_m=120.0, z_m=500.0, heading_rad=2.0, wind_speed_mps=2.5,
+                   wind_from_rad=0.0)
     res = run(scn)
-    flight_plots(res, os.path.join(out, "flight.png"), title=f"{args.guidance} seed {args.seed}")
+    flight_plots(res, os.path.join(out, "flight.png"), title=f"ROS-free closed loop, seed {args.seed}")
     summary = {k: v for k, v in res.items() if k != "trajectory"}
     with open(os.path.join(out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
-    latest = os.path.join(args.runs_dir, "latest")
-    if os.path.islink(latest) or os.path.exists(latest):
-        os.remove(latest)
-    os.symlink(run_id, latest)
-    print(f"land: touchdown after {res['flight_time_s']:.1f} s: miss {res['miss_m']:.2f} m, heading error "
-          f"{res['heading_error_deg']:.1f} deg, vertical {res['touchdown_vertical_mps']:.2f} m/s, "
-          f"horizontal {res['touchdown_horizontal_mps']:.2f} m/s; {res['replans']} replans, "
-          f"median solve {res['solve_time_ms_median']:.1f} ms; wall {res['wall_time_s']:.1f} s")
-    print(f"land: results in {out} (summary.json, flight.png); runs/latest -> {run_id}")
+    _latest(args.runs_dir, run_id)
+    print(f"land: ROS-free closed loop: miss {res['miss_m']:.2f} m, heading error {res['heading_error_deg']:.1f} deg, "
+          f"flight {res['flight_time_s']:.1f} s in {res['wall_time_s']:.1f} s wall; {out}")
     print(json.dumps({k: summary[k] for k in ("miss_m", "heading_error_deg", "flight_time_s", "wall_time_s")}))
     return 0
 

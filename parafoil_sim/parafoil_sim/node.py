@@ -64,6 +64,9 @@ class SimNode(Node):
                                           "wall time to wait for a brake command before holding the last", 0.01, 60.0)
         self.max_time_s = declare(self, "max_time_s", 1500.0, "end the run after this sim time", 1.0, 1e5)
         self.exit_on_touchdown = declare(self, "exit_on_touchdown", False, "stop spinning after touchdown")
+        self.start_subscribers = declare(self, "start_when_subscribers", 0, "start the flight when this many nodes "
+                                         "subscribe to the odometry and a brake publisher is matched", 0, 100)
+        self.start_timeout_s = declare(self, "start_timeout_s", 10.0, "start anyway after this wall time", 0.0, 600.0)
         self.truth = truth_wind(self.scn)
         self.known = known_wind(self.scn, self.truth)
         self.sim = build_sim(self.scn, self.truth)
@@ -81,7 +84,7 @@ class SimNode(Node):
         self.pub_wind = self.create_publisher(Float64MultiArray, TOPIC["wind_profile"], latched_qos())
         self.pub_wind_truth = self.create_publisher(Vector3Stamped, TOPIC["wind_truth"], reliable_qos())
         self.pub_td = self.create_publisher(DiagnosticArray, TOPIC["touchdown"], latched_qos())
-        self.create_subscription(JointState, TOPIC["brake_cmd"], self._on_brakes, reliable_qos())
+        self.sub_brakes = self.create_subscription(JointState, TOPIC["brake_cmd"], self._on_brakes, reliable_qos())
         self.command = (0.0, 0.0)
         self.awaiting_stamp = None
         self.ready = False
@@ -100,6 +103,7 @@ class SimNode(Node):
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.timer = self.create_timer(0.005, self._watchdog, clock=self._steady)
         self._started = False
+        self.t_created = None
 
     # ------------------------------------------------------------------ stepping
     def _publish_clock(self, t):
@@ -153,6 +157,16 @@ class SimNode(Node):
         if self.done:
             return
         if not self._started:
+            if self.t_created is None:
+                self.t_created = time.monotonic()
+            n = self.start_subscribers
+            matched = n == 0 or (self.pub_odom.get_subscription_count() >= n
+                                 and self.sub_brakes.get_publisher_count() >= 1)
+            if not matched and time.monotonic() - self.t_created < self.start_timeout_s:
+                return
+            if not matched:
+                self.get_logger().warning(f"only {self.pub_odom.get_subscription_count()} odometry subscribers after "
+                                          f"{self.start_timeout_s} s: starting anyway")
             self._started = True
             self.t_wall0 = time.monotonic()
             self._publish_nav()
