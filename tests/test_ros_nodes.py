@@ -1,0 +1,157 @@
+"""The node set through ROS, in process on sim time (one executor), plus the recorder and the
+parameter checks as real processes."""
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROS2 = os.path.join(ROOT, "tools", "bin", "ros2")
+pytestmark = pytest.mark.ros
+
+# the default mission of `make land` (parafoil_sim/config/sim.yaml = the SimNode defaults)
+MISSION = dict(x_m=350.0, y_m=120.0, z_m=500.0, heading_rad=2.0, wind_speed_mps=2.5, wind_from_rad=0.0)
+
+
+def _read_all(bag):
+    """Decode every message with both independent readers; returns (rosbags count, mcap count, topics)."""
+    from pathlib import Path
+
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+    n1, topics = 0, {}
+    with AnyReader([Path(bag)], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as r:
+        for c, _, raw in r.messages():
+            r.deserialize(raw, c.msgtype)
+            n1 += 1
+            topics[c.topic] = topics.get(c.topic, 0) + 1
+    n2 = 0
+    mcap = [f for f in os.listdir(bag) if f.endswith(".mcap")][0]
+    with open(os.path.join(bag, mcap), "rb") as f:
+        for _ in make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages():
+            n2 += 1
+    return n1, n2, topics
+
+
+def test_landing_through_ros_matches_ros_free_runner_and_records(ros_context, tmp_path):
+    from parafoil_sim.compose import fly
+    from parafoil_sim.core.closed_loop import Scenario, run
+    bag = tmp_path / "bag"
+    res = fly(ros_context, sim_params={"seed": 1}, bag_dir=bag, timeout_wall_s=240.0)
+    assert res is not None, "no touchdown within the wall-time limit"
+    ref = run(Scenario(seed=1, **MISSION))
+    # the same seed through ROS and through the ROS-free runner
+    assert math.hypot(res["x_m"] - ref["touchdown_x_m"], res["y_m"] - ref["touchdown_y_m"]) <= 1.0
+    assert res["held_steps"] == 0                       # lockstep: no command ever missed
+    assert res["miss_m"] <= 25.0                        # see README: single flights scatter around the median
+    assert res["touchdown_vertical_mps"] < 4.0
+    # the bag: complete, decodable by both independent readers
+    n1, n2, topics = _read_all(bag)
+    assert n1 == n2 > 1000
+    for t in ("/clock", "/parafoil/odom", "/parafoil/brake_cmd", "/parafoil/guidance/trajectory",
+              "/parafoil/guidance/path", "/parafoil/guidance/diagnostics", "/parafoil/touchdown",
+              "/parafoil/wind_profile"):
+        assert topics.get(t, 0) >= 1, t
+    assert topics["/parafoil/odom"] == topics["/parafoil/brake_cmd"]
+    # report from the bag alone agrees with the sim's own touchdown result
+    from parafoil_sim.report import report
+    summary, out = report(str(bag), str(tmp_path / "report"))
+    assert summary["miss_m"] == pytest.approx(res["miss_m"], abs=1e-3)
+    assert os.path.getsize(os.path.join(out, "report.png")) > 10000
+
+
+def test_guidance_stopped_mid_flight_controller_flies_last_plan_then_homes(ros_context):
+    from parafoil_sim.compose import fly
+    modes = []
+
+    def kill_guidance(nodes, ex):
+        ctrl = nodes["control"]
+        if ctrl.mode not in modes:
+            modes.append(ctrl.mode)
+        g = nodes.get("guidance")
+        if g is not None and nodes["sim"].sim.t >= 60.0:
+            ex.remove_node(g)
+            g.close()
+            g.destroy_node()
+            del nodes["guidance"]
+    res = fly(ros_context, sim_params={"seed": 2, "initial_z_m": 300.0}, on_step=kill_guidance,
+              control_params={"stale_after_s": 15.0, "sync_timeout_s": 0.2}, timeout_wall_s=240.0)
+    assert res is not None, "the system did not land after losing the guidance"
+    assert modes.index("track") < modes.index("track_last_plan") < modes.index("homing")
+    assert math.isfinite(res["miss_m"])
+
+
+def _ros2(*args, **kw):
+    return subprocess.run([sys.executable, ROS2, *args], capture_output=True, text=True, timeout=120, **kw)
+
+
+@pytest.mark.parametrize("pkg,exe,arg,msg", [
+    ("parafoil_guidance", "guidance_node", "nodes:=1", "nodes"),
+    ("parafoil_control", "control_node", "k_heading:=-1.0", "k_heading"),
+    ("parafoil_sim", "sim_node", "turbulence:=hurricane", "turbulence"),
+])
+def test_wrong_parameter_rejected_at_start(pkg, exe, arg, msg):
+    r = _ros2("run", pkg, exe, "--ros-args", "-p", arg)
+    assert r.returncode != 0
+    err = r.stderr + r.stdout
+    assert "invalid parameter" in err and msg in err
+    assert "Traceback" not in err
+
+
+def test_param_files_load_and_match_core_defaults():
+    import yaml
+    from parafoil_control.core import ControllerGains
+    from parafoil_guidance.core import ReplanSettings
+    g = yaml.safe_load(open(os.path.join(ROOT, "parafoil_guidance/config/guidance.yaml")))["parafoil_guidance"]
+    c = yaml.safe_load(open(os.path.join(ROOT, "parafoil_control/config/control.yaml")))["parafoil_control"]
+    gp, cp = g["ros__parameters"], c["ros__parameters"]
+    d, k = ReplanSettings(), ControllerGains()
+    assert (gp["replan_period_s"], gp["nodes"], gp["time_margin"], gp["heading_weight"]) == (
+        d.period_s, d.nodes, d.time_margin, d.heading_weight)
+    assert all(cp[f] == getattr(k, f) for f in ("k_heading", "k_cross", "ds_trim", "flare_altitude_m"))
+
+
+def test_recorder_killed_mid_run_leaves_a_complete_bag(ros_context, tmp_path):
+    import rclpy
+    from nav_msgs.msg import Odometry
+    from parafoil_guidance.ros_interface import odometry_msg
+    bag = tmp_path / "bag"
+    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_context.get_domain_id()))
+    p = subprocess.Popen([sys.executable, ROS2, "run", "parafoil_sim", "recorder", "--ros-args", "-p",
+                          f"output:={bag}"], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    node = rclpy.create_node("talker", context=ros_context)
+    from parafoil_guidance.ros_interface import reliable_qos
+    pub = node.create_publisher(Odometry, "/parafoil/odom", reliable_qos(depth=1000))
+    t0 = time.monotonic()
+    while pub.get_subscription_count() == 0 and time.monotonic() - t0 < 30:
+        time.sleep(0.05)
+    assert pub.get_subscription_count() == 1, "recorder never subscribed"
+    sent = 300
+    for k in range(sent):
+        pub.publish(odometry_msg(0.1 * k, (k, 2.0 * k, 500.0 - k), (1.0, 0.5, -3.0), 0.01 * k, 0.1))
+        time.sleep(0.002)
+    time.sleep(1.0)                  # let the last messages arrive
+    p.send_signal(signal.SIGTERM)    # killed mid-run (SIGTERM, as a process manager would)
+    out, _ = p.communicate(timeout=30)
+    node.destroy_node()
+    assert p.returncode == 0, out
+    n1, n2, topics = _read_all(bag)
+    assert topics["/parafoil/odom"] == sent and n1 == n2
+    meta = open(bag / "metadata.yaml").read()
+    assert "message_count: 300" in meta and "version: 9" in meta
+
+
+def test_report_and_replay_reject_a_truncated_bag(tmp_path):
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "bad_0.mcap").write_bytes(b"\x89MCAP0\r\n" + b"\x01" * 50)
+    for exe in ("report", "replay"):
+        r = _ros2("run", "parafoil_sim", exe, str(bad))
+        assert r.returncode == 2, (exe, r.stderr)
+        assert "truncated or corrupt" in r.stderr and "Traceback" not in r.stderr
