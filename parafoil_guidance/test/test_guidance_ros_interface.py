@@ -1,0 +1,38 @@
+"""Message conversions of the node set: a plan and an odometry sample survive the round trip."""
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("nav_msgs.msg")
+
+
+def test_plan_round_trip_through_trajectory_message_samples_identically():
+    from parafoil_guidance.core import ScpGuidance
+    from parafoil_guidance.core.cases import random_problem
+    from parafoil_guidance.ros_interface import plan_from_trajectory, plan_msgs
+    plan = ScpGuidance().solve(random_problem(np.random.default_rng(3)))
+    path, traj = plan_msgs(plan)
+    back = plan_from_trajectory(traj)
+    assert len(path.poses) == len(plan.t)
+    for t in np.linspace(plan.t[0], plan.t[-1], 57):
+        a, b = plan.sample(t), back.sample(t)
+        assert a[0] == pytest.approx(b[0], abs=1e-6) and a[1] == pytest.approx(b[1], abs=1e-6)
+        assert math.remainder(a[2] - b[2], 2 * math.pi) == pytest.approx(0.0, abs=1e-6)  # heading (unwrapped)
+        assert a[3] == pytest.approx(b[3], abs=1e-9)                                       # turn-rate feedforward
+
+
+def test_odometry_round_trip_enu():
+    from parafoil_guidance.ros_interface import odometry_msg, odometry_state
+    m = odometry_msg(12.5, (1.0, -2.0, 300.0), (3.0, 4.0, -2.5), 2.5, -0.1, roll=0.2, pitch=0.1)
+    t, p, v, h, r = odometry_state(m)
+    assert t == pytest.approx(12.5) and h == pytest.approx(2.5) and r == pytest.approx(-0.1)
+    np.testing.assert_allclose(p, (1.0, -2.0, 300.0))
+    np.testing.assert_allclose(v, (3.0, 4.0, -2.5), atol=1e-12)
+    assert (m.header.frame_id, m.child_frame_id) == ("map", "base_link")
+
+
+def test_unusable_trajectory_is_refused():
+    from parafoil_guidance.ros_interface import plan_from_trajectory
+    from trajectory_msgs.msg import MultiDOFJointTrajectory
+    assert plan_from_trajectory(MultiDOFJointTrajectory()) is None

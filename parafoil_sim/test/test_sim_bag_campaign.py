@@ -1,0 +1,81 @@
+"""Bag writer (rosbag2 layout, definitions) and campaign files, against independent references."""
+import os
+import re
+
+import pytest
+import yaml
+from parafoil_sim.core.bag import BagError, message_definition, read_bag
+from parafoil_sim.core.campaign import DEFAULT_CAMPAIGN, CampaignError, load_campaign, scenario
+
+CONFIG = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "config")
+
+
+def sections(text):
+    """{type: [field lines without comments]} of a ros2msg full definition."""
+    out, name = {}, "ROOT"
+    for block in text.split("=" * 80):
+        lines = [re.sub(r"\s+", " ", ln.split("#", 1)[0]).strip() for ln in block.strip().splitlines()]
+        lines = [ln for ln in lines if ln]
+        if lines and lines[0].startswith("MSG: "):
+            name, lines = lines[0][5:], lines[1:]
+        out[name] = [ln.replace(" = ", "=") for ln in lines]
+    return out
+
+
+@pytest.mark.parametrize("type_name", ["nav_msgs/msg/Odometry", "diagnostic_msgs/msg/DiagnosticArray",
+                                       "trajectory_msgs/msg/MultiDOFJointTrajectory", "sensor_msgs/msg/JointState"])
+def test_full_definitions_match_rosbags_typestore(type_name):
+    pytest.importorskip("rclpy")  # needs the installed .msg files (AMENT_PREFIX_PATH)
+    from rosbags.typesys import Stores, get_typestore
+    ref, _ = get_typestore(Stores.ROS2_JAZZY).generate_msgdef(type_name, ros_version=2)
+    ours = sections(message_definition(type_name))
+    theirs = sections(ref)
+    assert ours.keys() == theirs.keys()
+    from parafoil_sim.core.bag import BUILTIN
+
+    def qualified(section, line):
+        # the .msg files (and rosbag2) name same-package types unqualified; rosbags qualifies them
+        typ, name = line.split()[:2]
+        base = re.sub(r"(\[.*\]|<=\d+)$", "", typ)
+        if base not in BUILTIN and "/" not in base and "=" not in name:
+            pkg = (type_name if section == "ROOT" else section).split("/")[0]
+            typ = f"{pkg}/{typ}"
+        return [typ, name]
+    for k in ours:
+        # rosbags drops default values; compare types and names
+        assert [qualified(k, ln) for ln in ours[k]] == [ln.split()[:2] for ln in theirs[k]], k
+
+
+def test_missing_bag_is_a_clear_error(tmp_path):
+    with pytest.raises(BagError, match="no such bag"):
+        read_bag(str(tmp_path / "nope"))
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(BagError, match="no .mcap"):
+        read_bag(str(tmp_path / "empty"))
+
+
+def test_default_campaign_file_is_the_built_in_default():
+    data = yaml.safe_load(open(os.path.join(CONFIG, "campaign_default.yaml")))
+    assert load_campaign(os.path.join(CONFIG, "campaign_default.yaml")) == load_campaign()
+    assert set(data) == set(DEFAULT_CAMPAIGN)
+    fe = load_campaign(os.path.join(CONFIG, "campaign_forecast_error.yaml"))
+    assert fe["forecast_bias_mps"] == [1.0, 1.0] and fe["forecast_random_mps"] == [0.5, 0.5]
+
+
+@pytest.mark.parametrize("bad,msg", [({"wind_speed_10m_mps": [3.0, 1.0]}, "low <= high"),
+                                     ({"release_altitude_m": 5.0}, "above 20"),
+                                     ({"turbulence": "hurricane"}, "turbulence"),
+                                     ({"nonsense": 1}, "unknown campaign keys")])
+def test_campaign_validation(bad, msg):
+    with pytest.raises(CampaignError, match=msg):
+        load_campaign(overrides=bad)
+
+
+def test_scenarios_depend_on_the_seed_only_and_respect_the_ranges():
+    cfg = load_campaign()
+    a, b = scenario(cfg, 7, "scp"), scenario(cfg, 7, "em")
+    assert (a.x_m, a.y_m, a.wind_from_rad, a.mass_factor) == (b.x_m, b.y_m, b.wind_from_rad, b.mass_factor)
+    for s in range(50):
+        sc = scenario(cfg, s, "scp")
+        assert 400.0 <= sc.z_m <= 600.0 and 0.5 <= sc.wind_speed_mps <= 3.0
+        assert 100.0 - 1e-9 <= (sc.x_m ** 2 + sc.y_m ** 2) ** 0.5 <= 400.0 + 1e-9
