@@ -1,4 +1,5 @@
 """Tracking controllers: saturation, anti-windup, NaN safety, brake mixing."""
+import pytest
 from parafoil_control.core import ControllerGains, TrackingController, mix_brakes
 
 
@@ -28,3 +29,32 @@ def test_brake_mixing_keeps_asymmetry_and_bounds():
             l, r = mix_brakes(sym, asym)
             assert 0.0 <= l <= 1.0 and 0.0 <= r <= 1.0
             assert abs((r - l) - asym) < 1e-12
+
+
+def test_turn_map_is_unbiased_under_closed_loop_noise():
+    """The gust-driven yaw rate is fed back into da; plain least squares is biased towards k = 0 by
+    that correlation, the instrumental-variable estimate (instrument = planned turn rate) is not."""
+    import numpy as np
+    from parafoil_control.core.tracking import TurnRateMap
+    k_true, b_true, dt = 0.53, 0.01, 0.1
+    ks, ls = [], []
+    for seed in range(6):
+        rng = np.random.default_rng(seed)
+        m = TurnRateMap(k_prior=0.3)
+        da, noise, applied, pairs = 0.0, 0.0, [0.0] * 6, []     # 0.6 s roll/yaw response delay
+        for i in range(6000):
+            t = i * dt
+            ff = 0.15 * np.sign(np.sin(2 * np.pi * t / 40.0))   # planned turns, left and right
+            noise = 0.9 * noise + 0.1 * rng.normal(0.0, 0.6)    # coloured gust yaw disturbance
+            applied = applied[1:] + [da]
+            yaw_rate = -k_true * applied[0] + b_true + noise    # response to the da of 0.6 s ago
+            m.update(t, da, yaw_rate, ff)
+            pairs.append((applied[0], yaw_rate - b_true))
+            # feedback that reacts to the disturbance (the source of the bias) + feedforward
+            da = float(np.clip(m.brake_for(ff) + 1.5 * noise, -1.0, 1.0))
+        ks.append(m.k)
+        d, y = np.array(pairs).T
+        ls.append(float(-(d @ y) / (d @ d)))
+    assert np.mean(ks) == pytest.approx(k_true, rel=0.08)
+    assert all(abs(k - k_true) < 0.3 * k_true for k in ks)
+    assert np.mean(ls) < 0.85 * k_true          # plain least squares on the same data: ~0.77 k_true

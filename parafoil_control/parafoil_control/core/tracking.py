@@ -5,9 +5,9 @@ right turn (heading decreases); symmetric brake ds in [0, 1].
 
 The turn-rate -> asymmetric-brake map needs no aerodynamic coefficient: the steady turn rate
 of a parafoil is close to proportional to asymmetric deflection (e.g. Yakimenko 2015 Ch. 5), so
-psi_dot ~ -k da with one gain k identified in flight by recursive least squares (forgetting
-factor) on the measured yaw rate against the applied deflection, delayed by the actuator/roll
-response. Until excitation is sufficient, k keeps its prior (a conservative guess).
+psi_dot ~ -k da + b, with the gain k and a trim turn rate b identified in flight by
+instrumental-variable recursive least squares on the measured yaw rate against the applied
+deflection (TurnRateMap). Until a planned turn excites it, k keeps its prior (a conservative guess).
 """
 import math
 from dataclasses import dataclass
@@ -65,32 +65,53 @@ def path_errors(x, y, x_ref, y_ref, heading_ref):
 
 
 class TurnRateMap:
-    """psi_dot = -k da, k (rad/s per unit brake) identified online by scalar RLS."""
+    """psi_dot = -k da + b; k (rad/s per unit brake) and the trim turn rate b identified online.
 
-    def __init__(self, k_prior=0.3, forgetting=0.995, delay_s=0.6, k_min=0.05, k_max=3.0):
+    Instrumental-variable RLS: in closed loop the feedback makes da correlated with the
+    gust-driven yaw rate, and plain least squares then drives k towards zero (measured: k fell from
+    0.3 to the 0.05 clamp under light turbulence, true 0.53, and the brakes went bang-bang).
+    The instrument is the planned turn rate (the feedforward): it excites the turns but does not
+    depend on the gusts, so E[instrument x residual] = 0 and the estimate is unbiased. Updates
+    only while the plan asks for a turn; both signals are delayed by the roll/yaw response time.
+    """
+
+    def __init__(self, k_prior=0.3, forgetting=0.998, delay_s=0.6, k_min=0.1, k_max=3.0, min_excitation_rps=0.03):
         self.k = k_prior
-        self.p = 1.0
+        self.b = 0.0
+        self._theta = [k_prior, 0.0]
+        self._P = [[0.1, 0.0], [0.0, 0.001]]
         self.lam = forgetting
         self.delay_s = delay_s
         self.k_min, self.k_max = k_min, k_max
-        self._hist = []  # (t, da)
+        self.min_excitation = min_excitation_rps
+        self._hist = []  # (t, da, instrument)
 
     def brake_for(self, turn_rate_rps):
-        return -turn_rate_rps / self.k
+        return -(turn_rate_rps - self.b) / self.k
 
-    def update(self, t, da_applied, yaw_rate_meas):
-        if not finite(t, da_applied, yaw_rate_meas):
+    def update(self, t, da_applied, yaw_rate_meas, instrument_rps=0.0):
+        if not finite(t, da_applied, yaw_rate_meas, instrument_rps):
             return
-        self._hist.append((t, da_applied))
+        self._hist.append((t, da_applied, instrument_rps))
         while len(self._hist) > 2 and self._hist[1][0] <= t - self.delay_s:
             self._hist.pop(0)
-        t0, da = self._hist[0]
-        if t - t0 < 0.5 * self.delay_s or abs(da) < 0.05:
-            return  # no excitation: keep the estimate
-        phi, y = -da, yaw_rate_meas
-        g = self.p * phi / (self.lam + phi * self.p * phi)
-        self.k = min(max(self.k + g * (y - phi * self.k), self.k_min), self.k_max)
-        self.p = (self.p - g * phi * self.p) / self.lam
+        t0, da, zeta = self._hist[0]
+        if t - t0 < 0.5 * self.delay_s or abs(zeta) < self.min_excitation:
+            return  # no deliberate turn: keep the estimate
+        phi, z, P, th = (-da, 1.0), (zeta, 1.0), self._P, self._theta
+        Pz = (P[0][0] * z[0] + P[0][1] * z[1], P[1][0] * z[0] + P[1][1] * z[1])
+        den = self.lam + phi[0] * Pz[0] + phi[1] * Pz[1]
+        if abs(den) < 1e-9:
+            return
+        K = (Pz[0] / den, Pz[1] / den)
+        e = yaw_rate_meas - (phi[0] * th[0] + phi[1] * th[1])
+        th = [th[0] + K[0] * e, th[1] + K[1] * e]
+        phiP = (phi[0] * P[0][0] + phi[1] * P[1][0], phi[0] * P[0][1] + phi[1] * P[1][1])
+        self._P = [[(P[i][j] - K[i] * phiP[j]) / self.lam for j in range(2)] for i in range(2)]
+        th[0] = min(max(th[0], self.k_min), self.k_max)
+        th[1] = min(max(th[1], -0.1), 0.1)
+        self._theta = th
+        self.k, self.b = th
 
 
 class TrackingController:
@@ -116,7 +137,7 @@ class TrackingController:
         g = self.g
         if not finite(t, x, y, z, heading, yaw_rate) or ref is None or not finite(*ref):
             return self.hold("invalid_input")
-        self.map.update(t, self.last.asym, yaw_rate)
+        self.map.update(t, self.last.asym, yaw_rate, ref[3])
         dt = 0.0 if self._t_prev is None else min(max(t - self._t_prev, 0.0), 1.0)
         self._t_prev = t
         x_ref, y_ref, h_ref, ff = ref
