@@ -34,6 +34,9 @@ class ReplanSettings:
     # raised to match), so a headwind gust that costs distance is recoverable; the excess shrinks
     # with the time to go (m x T) and each replan removes it
     time_margin: float = 0.2
+    # the margin is scaled by (estimated gust RMS / this), capped at 1: gusts are what eats it, so
+    # calm air gets none (a fixed margin landed 9 m long in calm air); None = always the full margin
+    margin_gust_reference_mps: float | None = 1.0
     time_margin_floor_s: float = 0.0  # no margin on the last this-many seconds
     # wind margin: plan against a wind stronger by this much (m/s, along the surface wind), so
     # plans keep the vehicle upwind; a gust that eats ground speed on the final leg into the wind is
@@ -85,6 +88,8 @@ class Replanner:
 
     def _planning_sink(self, z):
         m, t_floor = self.s.time_margin, self.s.time_margin_floor_s
+        if self.s.margin_gust_reference_mps and self.s.estimate_gust:
+            m *= min(1.0, self.wind_estimator.gust_rms_mps / self.s.margin_gust_reference_mps)
         if m <= 0.0:
             return self.sink
         t_rem = float(DescentModel(z, 1.0, self.sink).time_at_altitude_s(0.0))

@@ -35,6 +35,7 @@ class WindEstimatorSettings:
     airspeed_prior_std_mps: float = 1.0
     max_gust_mps: float = 5.0          # clamp: a larger "gust" is a fault, not wind
     update_period_s: float = 1.0       # samples are averaged over this window, then one update
+    rms_tau_s: float = 60.0            # averaging time of the gust RMS (turbulence-level estimate)
 
 
 class WindEstimator:
@@ -44,10 +45,16 @@ class WindEstimator:
         self.P = None
         self.t = None
         self._acc = None       # [sum d_e, sum d_n, sum cos, sum sin, count, first t]
+        self._ms = 0.0         # running mean square of the gust estimate (m^2/s^2)
 
     @property
     def gust_mps(self):
         return np.zeros(2) if self.x is None else self.x[1:].copy()
+
+    @property
+    def gust_rms_mps(self):
+        """Running RMS of the estimated gust: how turbulent the air has been (0 in calm air)."""
+        return math.sqrt(self._ms)
 
     @property
     def airspeed_mps(self):
@@ -100,6 +107,8 @@ class WindEstimator:
         n = float(np.hypot(*g))
         if n > s.max_gust_mps:
             self.x[1:] *= s.max_gust_mps / n
+        b = 1.0 - math.exp(-dt / s.rms_tau_s)
+        self._ms += b * (float(self.x[1] ** 2 + self.x[2] ** 2) - self._ms)
         return True
 
     def planning_wind(self, profile: WindProfile, z_m, sink_rate_mps):
