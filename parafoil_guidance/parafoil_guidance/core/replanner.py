@@ -20,6 +20,10 @@ class ReplanSettings:
     min_altitude_m: float = 5.0      # below this, keep tracking the last plan (~1.5 s to touchdown)
     max_turn_rate_rps: float = 0.25  # planning bound (the vehicle can do more: margin for feedback)
     nodes: int = 40
+    # real-time iteration: a warm replan stops after this many SCP iterations (the best feasible
+    # iterate is returned and the next replan, 2 s later, continues from it); 58 % of the in-flight
+    # solve time went into the replans that ran to the 35-iteration cap
+    warm_max_iterations: int = 12
     final_approach_s: float = 4.0    # straight-ish final leg (GuidanceProblem.final_approach_s)
     final_approach_turn_rate_rps: float = 0.1
     filter_tau_s: float = 3.0        # low-pass of the measured airspeed and sink rate
@@ -134,7 +138,8 @@ class Replanner:
         except ProblemError as e:
             self.last_error = f"problem rejected: {e}"
             return None
-        plan = self.planner.solve(problem, warm_start=self.plan)
+        plan = self.planner.solve(problem, warm_start=self.plan,
+                                  max_iterations=self.s.warm_max_iterations if self.plan is not None else None)
         self.t_last = t
         self.history.append((t, plan.iterations, plan.solve_time_s, plan.status, plan.terminal_miss_m))
         if np.all(np.isfinite(plan.x)) and np.all(np.isfinite(plan.turn_rate)):

@@ -311,8 +311,10 @@ class ScpGuidance:
         return self._rate_limited(guess, problem.heading_rad, disc.max_dpsi * 0.999)
 
     # ------------------------------------------------------------------ solve
-    def solve(self, problem: GuidanceProblem, warm_start: Plan | None = None) -> Plan:
-        """Plan from the current state; never raises on numerical trouble (status says why)."""
+    def solve(self, problem: GuidanceProblem, warm_start: Plan | None = None,
+              max_iterations: int | None = None) -> Plan:
+        """Plan from the current state; never raises on numerical trouble (status says why).
+        max_iterations overrides the settings' cap for this solve (in-flight warm replans)."""
         t_start = time.perf_counter()
         st = self.settings
         disc = _Discretization(problem)
@@ -339,7 +341,7 @@ class ScpGuidance:
         # a warm start is already near the previous optimum: go straight to phase 2 (eps_h penalised)
         phase, j_prev, iters, converged = (2 if warm_start is not None else 1), None, 0, False
         status, iter_times = "max_iterations", []
-        for it in range(st.max_iterations):
+        for it in range(st.max_iterations if max_iterations is None else max(1, max_iterations)):
             if time.perf_counter() - t_start > st.time_budget_s:
                 status = "time_budget"
                 break
