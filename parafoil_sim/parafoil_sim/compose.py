@@ -20,13 +20,14 @@ def fly(context, sim_params=None, guidance_params=None, control_params=None, bag
     from parafoil_guidance.node import GuidanceNode
 
     from .node import SimNode
-    sim_over = overrides({"use_sim_time": False, **(sim_params or {})})
+    # generous wall-clock timeouts: in one process a slow machine must not look like a dead node
+    sim_over = overrides({"use_sim_time": False, "lockstep_timeout_s": 10.0, **(sim_params or {})})
     nodes = {"sim": SimNode(context=context, parameter_overrides=sim_over)}
     if with_guidance:
         nodes["guidance"] = GuidanceNode(context=context, parameter_overrides=overrides(
             {"use_sim_time": True, **(guidance_params or {})}))
     nodes["control"] = ControlNode(context=context, parameter_overrides=overrides(
-        {"use_sim_time": True, **(control_params or {})}))
+        {"use_sim_time": True, "sync_timeout_s": 5.0, **(control_params or {})}))
     if bag_dir is not None:
         from .recorder import RecorderNode
         nodes["recorder"] = RecorderNode(context=context, parameter_overrides=overrides(
