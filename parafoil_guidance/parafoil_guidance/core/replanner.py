@@ -120,7 +120,7 @@ class Replanner:
             self._filter(t, air, sink)
         if self.airspeed is None or z < self.s.min_altitude_m:
             return None
-        due = t - self.t_last >= self.s.period_s
+        due = t - self.t_last >= self.s.period_s - 1e-6   # tolerance: stamps round to ns through ROS
         if self.plan is not None and not due and not force:
             xr, yr, _, _ = self.plan.sample(t)
             if math.hypot(x - xr, y - yr) < self.s.deviation_m:

@@ -45,7 +45,9 @@ class WindEstimator:
         self.P = None
         self.t = None
         self._acc = None       # [sum d_e, sum d_n, sum cos, sum sin, count, first t]
-        self._ms = 0.0         # running mean square of the gust estimate (m^2/s^2)
+        # running mean square of the gust estimate (m^2/s^2); starts at the prior sigma^2: assume
+        # turbulent air until the flight shows otherwise (the conservative side for the margin)
+        self._ms = self.s.gust_sigma_mps ** 2
 
     @property
     def gust_mps(self):
