@@ -22,7 +22,10 @@ from parafoil_guidance.core.model import GL_NODES  # noqa: E402
 from parafoil_guidance.core.scp import _Discretization  # noqa: E402
 
 
-def nlp_cost(problem, psi0_guesses):
+def nlp_cost(problem, psi0_guesses, reach=False):
+    """Best IPOPT local optimum. reach=True (the SCP plan reaches the target): the miss is a
+    terminal equality constraint instead of a cost term; the norm's kink at zero miss otherwise
+    makes IPOPT fail (measured: 7 of 7 reachable cases), and the optimum has zero miss anyway."""
     import casadi as ca
 
     g = ScpGuidance()
@@ -45,11 +48,18 @@ def nlp_cost(problem, psi0_guesses):
     du = u[1:, :] - u[:-1, :]
     smooth = ca.sum1(ca.DM(d["c"]) * ca.sum2(du ** 2))
     w = problem.weights
-    J = w.miss * s_miss + w.heading * ca.sqrt(ca.sumsqr(head_vec) + 1e-12) + smooth
-    # epigraph of the miss norm, smoothed at 0 by 1e-12 m^2 (1e-4 in cost at alpha1 = 100)
-    gcons = ca.vertcat(dpsi, s_miss - ca.sqrt(ca.sumsqr(miss_vec) + 1e-12))
-    lbg = np.concatenate([-disc.max_dpsi, [0.0]])
-    ubg = np.concatenate([disc.max_dpsi, [np.inf]])
+    head = w.heading * ca.sqrt(ca.sumsqr(head_vec) + 1e-12)
+    if reach:
+        J = head + smooth + 0 * s_miss
+        gcons = ca.vertcat(dpsi, miss_vec)
+        lbg = np.concatenate([-disc.max_dpsi, [0.0, 0.0]])
+        ubg = np.concatenate([disc.max_dpsi, [0.0, 0.0]])
+    else:
+        J = w.miss * s_miss + head + smooth
+        # epigraph of the miss norm, smoothed at 0 by 1e-12 m^2 (1e-4 in cost at alpha1 = 100)
+        gcons = ca.vertcat(dpsi, s_miss - ca.sqrt(ca.sumsqr(miss_vec) + 1e-12))
+        lbg = np.concatenate([-disc.max_dpsi, [0.0]])
+        ubg = np.concatenate([disc.max_dpsi, [np.inf]])
     solver = ca.nlpsol("s", "ipopt", {"x": ca.vertcat(X, s_miss), "f": J, "g": gcons},
                        {"ipopt.print_level": 0, "print_time": 0, "ipopt.tol": 1e-8, "ipopt.max_iter": 500})
     best = np.inf
@@ -72,11 +82,11 @@ def main(cases=20, seed=11):
         p = random_problem(rng)
         plan = g.solve(p)
         straight = np.full(p.nodes, p.heading_rad)
-        ref = nlp_cost(p, [plan.heading, straight])
+        ref = nlp_cost(p, [plan.heading, straight], reach=plan.terminal_miss_m < 0.05)
         ratio = plan.cost / ref if np.isfinite(ref) else float("nan")   # nan: IPOPT found no solution
         ratios.append(ratio)
         print(f"scp {plan.cost:10.4f}  ipopt {ref:10.4f}  ratio {ratio:.4f}  "
-              f"miss {plan.terminal_miss_m:8.2f} m  converged {plan.converged}")
+              f"miss {plan.terminal_miss_m:8.2f} m  converged {plan.converged}", flush=True)
     r = np.array(ratios)
     ok = r[np.isfinite(r)]
     res = {"cases": cases, "reference_solved": int(ok.size), "reference_failed": int(cases - ok.size)}

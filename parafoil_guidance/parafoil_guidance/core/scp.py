@@ -296,11 +296,17 @@ class ScpGuidance:
 
     @staticmethod
     def _rate_limited(psi_guess, psi0, max_dpsi):
-        psi = np.empty_like(psi_guess)
-        psi[0] = psi0
-        for k in range(len(psi) - 1):
-            psi[k + 1] = psi[k] + np.clip(wrap_pi(psi_guess[k + 1] - psi[k]), -max_dpsi[k], max_dpsi[k])
-        return psi
+        """Headings through the turn-rate limiter (sequential: pure floats, 10x numpy's per-element cost)."""
+        guess, lim = psi_guess.tolist(), max_dpsi.tolist()
+        out = [float(psi0)]
+        two_pi, pi = 2.0 * math.pi, math.pi
+        prev = out[0]
+        for k in range(len(guess) - 1):
+            d = (guess[k + 1] - prev + pi) % two_pi - pi
+            m = lim[k]
+            prev = prev + (m if d > m else -m if d < -m else d)
+            out.append(prev)
+        return np.array(out)
 
     def initial_headings(self, problem, disc, warm_start: Plan | None):
         n = problem.nodes
