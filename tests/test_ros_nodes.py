@@ -155,3 +155,45 @@ def test_report_and_replay_reject_a_truncated_bag(tmp_path):
         r = _ros2("run", "parafoil_sim", exe, str(bad))
         assert r.returncode == 2, (exe, r.stderr)
         assert "truncated or corrupt" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_replay_republishes_every_message_with_its_timing(ros_context, tmp_path):
+    import rclpy
+    from nav_msgs.msg import Odometry
+    from parafoil_guidance.ros_interface import odometry_msg, reliable_qos, to_stamp
+    from parafoil_sim.core.bag import BagWriter
+    from rclpy.serialization import serialize_message
+    from rosgraph_msgs.msg import Clock
+    w = BagWriter(str(tmp_path / "bag"))
+    w.add_topic("/parafoil/odom", "nav_msgs/msg/Odometry")
+    w.add_topic("/clock", "rosgraph_msgs/msg/Clock")
+    n = 100
+    for k in range(n):   # 2 s of bag time
+        t = 0.02 * k
+        w.write("/clock", serialize_message(Clock(clock=to_stamp(t))), int(t * 1e9))
+        w.write("/parafoil/odom", serialize_message(odometry_msg(t, (k, 0.0, 100.0), (1.0, 0.0, -1.0), 0.0, 0.0)),
+                int(t * 1e9))
+    w.close()
+    node = rclpy.create_node("listener", context=ros_context)
+    got, clocks = [], []
+    node.create_subscription(Odometry, "/parafoil/odom", lambda m: got.append((time.monotonic(), m)),
+                             reliable_qos(depth=1000))
+    node.create_subscription(Clock, "/clock", lambda m: clocks.append(m), 100)
+    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_context.get_domain_id()))
+    p = subprocess.Popen([sys.executable, ROS2, "run", "parafoil_sim", "replay", str(tmp_path / "bag"), "--rate",
+                          "2"], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    from rclpy.executors import SingleThreadedExecutor
+    ex = SingleThreadedExecutor(context=ros_context)
+    ex.add_node(node)
+    t0 = time.monotonic()
+    while p.poll() is None and time.monotonic() - t0 < 60:
+        ex.spin_once(timeout_sec=0.01)
+    for _ in range(50):
+        ex.spin_once(timeout_sec=0.01)
+    out = p.communicate()[0]
+    node.destroy_node()
+    assert p.returncode == 0, out
+    assert len(got) == n and [m.pose.pose.position.x for _, m in got] == [float(k) for k in range(n)]
+    assert len(clocks) >= n - 5
+    span = got[-1][0] - got[0][0]
+    assert 0.8 <= span <= 2.0   # 1.98 s of bag time at x2 = ~1 s
