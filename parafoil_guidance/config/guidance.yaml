@@ -14,6 +14,6 @@ parafoil_guidance:
     miss_weight: 100.0
     heading_weight: 100.0
     time_margin: 0.2
-    estimate_gust: true
+    estimate_gust: false
     scp_max_iterations: 35        # the paper: < 35 iterations
     scp_time_budget_s: 1.0

@@ -39,14 +39,21 @@ class ReplanSettings:
     # with the time to go (m x T) and each replan removes it
     time_margin: float = 0.2
     # the margin is scaled by (estimated gust RMS / this), capped at 1: gusts are what eats it, so
-    # calm air gets none (a fixed margin landed 9 m long in calm air); None = always the full margin
-    margin_gust_reference_mps: float | None = 1.0
+    # calm air gets less (a fixed margin landed 9 m long in calm air, this ~5 m); with 1.0 m/s
+    # the margin shrank in light turbulence too and the touchdown heading error doubled (40 runs);
+    # None = always the full margin
+    margin_gust_reference_mps: float | None = 0.5
     time_margin_floor_s: float = 0.0  # no margin on the last this-many seconds
     # wind margin: plan against a wind stronger by this much (m/s, along the surface wind), so
     # plans keep the vehicle upwind; a gust that eats ground speed on the final leg into the wind is
     # then recoverable, and each replan removes the excess (Delta w x time to go -> 0 at touchdown)
     wind_margin_mps: float = 0.0
-    estimate_gust: bool = True       # plan with profile + in-flight gust estimate (wind_estimator.py)
+    # plan with profile + in-flight gust estimate and the filter's airspeed (wind_estimator.py).
+    # Off by default: on the campaign it left the median miss unchanged, fattened the tail (the
+    # ten worst runs: median 78 m vs 45 m) and doubled the touchdown heading error (21 vs 9 deg):
+    # near the ground the gust decorrelates in ~10 s, faster than the plans can use it. The
+    # estimator always runs: its gust RMS scales the energy margin.
+    estimate_gust: bool = False
 
 
 class Replanner:
@@ -92,7 +99,7 @@ class Replanner:
 
     def _planning_sink(self, z):
         m, t_floor = self.s.time_margin, self.s.time_margin_floor_s
-        if self.s.margin_gust_reference_mps and self.s.estimate_gust:
+        if self.s.margin_gust_reference_mps:
             m *= min(1.0, self.wind_estimator.gust_rms_mps / self.s.margin_gust_reference_mps)
         if m <= 0.0:
             return self.sink
@@ -112,9 +119,8 @@ class Replanner:
         w = wind(z)
         air = math.hypot(velocity[0] - w[0], velocity[1] - w[1])
         sink = -float(velocity[2])
+        self.wind_estimator.update(t, velocity[:2], float(heading), w, air if self.airspeed is None else self.airspeed)
         if self.s.estimate_gust:
-            self.wind_estimator.update(t, velocity[:2], float(heading), w, air if self.airspeed is None
-                                       else self.airspeed)
             air = self.wind_estimator.airspeed_mps
         if air > 0.5 and sink > 0.1:
             self._filter(t, air, sink)

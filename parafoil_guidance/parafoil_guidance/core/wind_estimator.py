@@ -35,7 +35,7 @@ class WindEstimatorSettings:
     airspeed_prior_std_mps: float = 1.0
     max_gust_mps: float = 5.0          # clamp: a larger "gust" is a fault, not wind
     update_period_s: float = 1.0       # samples are averaged over this window, then one update
-    rms_tau_s: float = 60.0            # averaging time of the gust RMS (turbulence-level estimate)
+    rms_tau_s: float = 30.0            # averaging time of the gust RMS (turbulence-level estimate)
 
 
 class WindEstimator:
