@@ -43,3 +43,8 @@ def test_non_finite_samples_are_ignored_and_planning_wind_decays():
     # now (z = 300 m): profile + gust; 100 s later (z = 0): the gust has decayed by exp(-100 / tau)
     assert w(300.0)[0] == pytest.approx(2.0 + est.gust_mps[0], abs=1e-9)
     assert w(0.0)[0] == pytest.approx(2.0 + est.gust_mps[0] * math.exp(-100.0 / est.s.gust_tau_s), abs=1e-6)
+
+
+def test_slow_bias_converges_to_a_persistent_wind_error():
+    est = fly(WindEstimator(), np.array([0.8, -0.4]), seconds=400.0)
+    np.testing.assert_allclose(est.bias_mps, (0.8, -0.4), atol=0.1)

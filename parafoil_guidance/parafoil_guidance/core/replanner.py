@@ -54,6 +54,9 @@ class ReplanSettings:
     # near the ground the gust decorrelates in ~10 s, faster than the plans can use it. The
     # estimator always runs: its gust RMS scales the energy margin.
     estimate_gust: bool = False
+    # plan with profile + the estimator's slow bias (60 s average of the gust estimate), constant
+    # over altitude: corrects a forecast error without chasing gusts
+    estimate_wind_bias: bool = False
 
 
 class Replanner:
@@ -90,6 +93,9 @@ class Replanner:
     def planning_wind(self, wind, z):
         """Known profile + in-flight gust estimate + wind margin (the wind the plan is made for)."""
         w = self.wind_estimator.planning_wind(wind, z, self.sink) if self.s.estimate_gust else wind
+        if self.s.estimate_wind_bias and not self.s.estimate_gust:
+            b = self.wind_estimator.bias_mps
+            w = WindProfile(w.altitude_m, w.east_mps + b[0], w.north_mps + b[1])
         w0 = wind(0.0)
         n = math.hypot(w0[0], w0[1])
         if self.s.wind_margin_mps <= 0.0 or n < 0.5:

@@ -36,6 +36,7 @@ class WindEstimatorSettings:
     max_gust_mps: float = 5.0          # clamp: a larger "gust" is a fault, not wind
     update_period_s: float = 1.0       # samples are averaged over this window, then one update
     rms_tau_s: float = 30.0            # averaging time of the gust RMS (turbulence-level estimate)
+    bias_tau_s: float = 60.0           # averaging time of the slow part: the forecast error
 
 
 class WindEstimator:
@@ -48,10 +49,16 @@ class WindEstimator:
         # running mean square of the gust estimate (m^2/s^2); starts at the prior sigma^2: assume
         # turbulent air until the flight shows otherwise (the conservative side for the margin)
         self._ms = self.s.gust_sigma_mps ** 2
+        self._bias = np.zeros(2)   # low-pass of the gust estimate: what the forecast gets wrong
 
     @property
     def gust_mps(self):
         return np.zeros(2) if self.x is None else self.x[1:].copy()
+
+    @property
+    def bias_mps(self):
+        """Slow (bias_tau_s) average of the estimated gust: the error of the known wind profile."""
+        return self._bias.copy()
 
     @property
     def gust_rms_mps(self):
@@ -111,6 +118,7 @@ class WindEstimator:
             self.x[1:] *= s.max_gust_mps / n
         b = 1.0 - math.exp(-dt / s.rms_tau_s)
         self._ms += b * (float(self.x[1] ** 2 + self.x[2] ** 2) - self._ms)
+        self._bias += (1.0 - math.exp(-dt / s.bias_tau_s)) * (self.x[1:] - self._bias)
         return True
 
     def planning_wind(self, profile: WindProfile, z_m, sink_rate_mps):
