@@ -15,5 +15,6 @@ parafoil_guidance:
     heading_weight: 100.0
     time_margin: 0.2
     estimate_gust: false
+    estimate_wind_bias: false     # true: correct the known wind by the in-flight forecast-error estimate
     scp_max_iterations: 35        # the paper: < 35 iterations
     scp_time_budget_s: 1.0

@@ -48,6 +48,8 @@ def declare_replan_settings(node):
                                0.0, 1e6),
         time_margin=declare(node, "time_margin", d.time_margin, "energy margin (fraction of time to go)", 0.0, 0.6),
         estimate_gust=declare(node, "estimate_gust", d.estimate_gust, "plan with the in-flight gust estimate"),
+        estimate_wind_bias=declare(node, "estimate_wind_bias", d.estimate_wind_bias,
+                                   "plan with the in-flight estimate of the forecast error"),
     )
 
 
