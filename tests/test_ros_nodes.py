@@ -13,8 +13,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ROS2 = os.path.join(ROOT, "tools", "bin", "ros2")
 pytestmark = pytest.mark.ros
 
-# the default mission of `make land` (parafoil_sim/config/sim.yaml = the SimNode defaults)
-MISSION = dict(x_m=350.0, y_m=120.0, z_m=500.0, heading_rad=2.0, wind_speed_mps=2.5, wind_from_rad=0.0)
+SIM_YAML = os.path.join(ROOT, "parafoil_sim", "config", "sim.yaml")
 
 
 def _read_all(bag):
@@ -40,12 +39,15 @@ def _read_all(bag):
 
 
 def test_landing_through_ros_matches_ros_free_runner_and_records(ros_context, tmp_path):
+    import yaml
     from parafoil_sim.compose import fly
-    from parafoil_sim.core.closed_loop import Scenario, run
+    from parafoil_sim.core.closed_loop import run, scenario_from_sim_yaml
     bag = tmp_path / "bag"
-    res = fly(ros_context, sim_params={"seed": 1}, bag_dir=bag, timeout_wall_s=240.0)
+    params = yaml.safe_load(open(SIM_YAML))["parafoil_sim"]["ros__parameters"]   # the `make land` mission
+    params = {k: v for k, v in params.items() if k not in ("exit_on_touchdown", "lockstep_timeout_s")}
+    res = fly(ros_context, sim_params=params, bag_dir=bag, timeout_wall_s=240.0)
     assert res is not None, "no touchdown within the wall-time limit"
-    ref = run(Scenario(seed=1, **MISSION))
+    ref = run(scenario_from_sim_yaml(SIM_YAML))
     # the same seed through ROS and through the ROS-free runner
     assert math.hypot(res["x_m"] - ref["touchdown_x_m"], res["y_m"] - ref["touchdown_y_m"]) <= 1.0
     assert res["held_steps"] == 0                       # lockstep: no command ever missed

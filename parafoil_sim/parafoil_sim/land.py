@@ -165,10 +165,9 @@ def main(argv=None):
 
 
 def _land_in_process(args, out, run_id):
-    from .core.closed_loop import Scenario, run
+    from .core.closed_loop import run, scenario_from_sim_yaml
     from .core.plots import flight_plots
-    scn = Scenario(seed=args.seed, x_m=350.0, y_m=120.0, z_m=500.0, heading_rad=2.0, wind_speed_mps=2.5,
-                   wind_from_rad=0.0)
+    scn = scenario_from_sim_yaml(os.path.join(_share("parafoil_sim"), "config", "sim.yaml"), seed=args.seed)
     res = run(scn)
     flight_plots(res, os.path.join(out, "flight.png"), title=f"ROS-free closed loop, seed {args.seed}")
     summary = {k: v for k, v in res.items() if k != "trajectory"}

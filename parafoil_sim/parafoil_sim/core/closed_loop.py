@@ -49,6 +49,25 @@ class Scenario:
     gains: dict = field(default_factory=dict)
 
 
+# sim_node parameter name -> Scenario field (parafoil_sim/config/sim.yaml uses the left names)
+SIM_PARAMETERS = {"seed": "seed", "vehicle": "vehicle", "mass_factor": "mass_factor", "initial_x_m": "x_m",
+                  "initial_y_m": "y_m", "initial_z_m": "z_m", "initial_heading_rad": "heading_rad",
+                  "wind_speed_10m_mps": "wind_speed_mps", "wind_from_rad": "wind_from_rad",
+                  "shear_exponent": "shear_exponent", "veer_rad_per_km": "veer_rad_per_km",
+                  "turbulence": "turbulence", "nav_position_std_m": "nav_position_std_m",
+                  "nav_velocity_std_mps": "nav_velocity_std_mps", "nav_heading_std_rad": "nav_heading_std_rad",
+                  "forecast_random_mps": "forecast_random_mps"}
+
+
+def scenario_from_sim_yaml(path, **overrides):
+    """The Scenario a sim_node parameter file describes (so the ROS-free runner flies the same)."""
+    import yaml
+    params = yaml.safe_load(open(path))["parafoil_sim"]["ros__parameters"]
+    kw = {field: params[name] for name, field in SIM_PARAMETERS.items() if name in params}
+    kw.update(overrides)
+    return Scenario(**kw)
+
+
 def truth_wind(scn: Scenario) -> WindProfile:
     return power_law_profile(scn.wind_speed_mps, scn.wind_from_rad, exponent=scn.shear_exponent,
                              top_m=max(3000.0, scn.z_m + 200.0), veer_rad_per_km=scn.veer_rad_per_km)
