@@ -117,8 +117,8 @@ class _Discretization:
         psq = psi[:-1, None] + dpsi[:, None] * GL_NODES[None, :]
         return np.stack([(self.vq_w * np.cos(psq)).sum(1), (self.vq_w * np.sin(psq)).sum(1)], axis=1)
 
-    def propagate(self, psi):
-        disp = self.air_displacement(psi) + self.W
+    def propagate(self, psi, air=None):
+        disp = (self.air_displacement(psi) if air is None else air) + self.W
         return np.vstack([self.x0, self.x0 + np.cumsum(disp, axis=0)])
 
     def unit(self, psi):
@@ -285,8 +285,8 @@ class ScpGuidance:
         return b
 
     # ------------------------------------------------------------- feasible
-    def _true_cost(self, problem, disc, d, psi, e_f):
-        pos = disc.propagate(psi)
+    def _true_cost(self, problem, disc, d, psi, e_f, air=None):
+        pos = disc.propagate(psi, air)
         miss = float(np.linalg.norm(pos[-1] - disc.target))
         u = disc.v[:, None] * disc.unit(psi)
         smooth = float(np.sum(d["c"] * np.sum(np.diff(u, axis=0) ** 2, axis=1)))
@@ -347,6 +347,8 @@ class ScpGuidance:
         # a warm start is already near the previous optimum: go straight to phase 2 (eps_h penalised)
         phase, j_prev, iters, converged = (2 if warm_start is not None else 1), None, 0, False
         status, iter_times = "max_iterations", []
+        air_psi = None
+        self._P_current = None   # P is constant within a plan: hand it to the solver once
         for it in range(st.max_iterations if max_iterations is None else max(1, max_iterations)):
             if time.perf_counter() - t_start > st.time_budget_s:
                 status = "time_budget"
@@ -355,7 +357,8 @@ class ScpGuidance:
             nhat = disc.unit(psi[1:])  # ubar / ||ubar|| (ubar is on the speed circle or inside it)
             nrm = np.linalg.norm(ubar[1:], axis=1)
             nhat = np.where(nrm[:, None] > 1e-9, ubar[1:] / np.maximum(nrm, 1e-9)[:, None], nhat)
-            defect = disc.air_displacement(psi) - 0.5 * disc.dt[:, None] * (ubar[:-1] + ubar[1:])
+            air = disc.air_displacement(psi) if air_psi is None else air_psi
+            defect = air - 0.5 * disc.dt[:, None] * (ubar[:-1] + ubar[1:])
             A_vals = self._A_values(cs, d, disc, nhat)
             b = self._b(cs, problem, d, disc, u0, ubar, defect, e_f)
             q[cs.i_eps] = alpha5 if phase == 2 else 0.0
@@ -370,7 +373,8 @@ class ScpGuidance:
             ubar = np.vstack([u0, x[:2 * cs.M].reshape(cs.M, 2)])
             psi = self._rate_limited(np.arctan2(ubar[:, 1], ubar[:, 0]), problem.heading_rad, disc.max_dpsi)
             j = float(sol.obj_val) + offset
-            cost, pos, miss = self._true_cost(problem, disc, d, psi, e_f)
+            air_psi = disc.air_displacement(psi)   # reused by the next iteration's defect
+            cost, pos, miss = self._true_cost(problem, disc, d, psi, e_f, air_psi)
             if cost <= best_cost or phase == 2:
                 best_cost, best_pos, best_miss, best_psi = cost, pos, miss, psi.copy()
             iter_times.append(time.perf_counter() - ti)
@@ -396,12 +400,15 @@ class ScpGuidance:
                 if s is None:
                     s = clarabel.DefaultSolver(P, q, cs.A(A_vals), b, cs.cones, _settings(fast))
                     self._solvers[skey] = s
+                elif self._P_current is s:
+                    s.update(q=q, A=A_vals[cs.A_perm], b=b)
                 else:
                     s.update(P=P.data, q=q, A=A_vals[cs.A_perm], b=b)
                 sol = s.solve()
             except Exception:  # noqa: BLE001 - solver errors become a status, never a crash
                 self._solvers.pop(skey, None)
                 continue
+            self._P_current = s
             if str(sol.status) in ("Solved", "AlmostSolved") and np.all(np.isfinite(sol.x)):
                 return sol, s
         return None, solver
