@@ -220,10 +220,8 @@ def declare(node, name, default, description, low=None, high=None, choices=None,
     """Declare a parameter with a description and range; check the (possibly overridden) value."""
     from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
     desc = ParameterDescriptor(description=description)
-    if low is not None and high is not None:
-        if isinstance(default, bool):
-            pass
-        elif isinstance(default, int):
+    if low is not None and high is not None and not isinstance(default, bool):
+        if isinstance(default, int):
             desc.integer_range = [IntegerRange(from_value=int(low), to_value=int(high), step=0)]
         elif isinstance(default, float):
             desc.floating_point_range = [FloatingPointRange(from_value=float(low), to_value=float(high), step=0.0)]

@@ -85,7 +85,6 @@ def fly_ros(out, seed, timeout_s, extra_sim=()):
 
 def _wait_for_subscribers(env, timeout_s):
     """Start the sim only when guidance, control and recorder listen (no lost first messages)."""
-    os.environ["ROS_DOMAIN_ID"] = env["ROS_DOMAIN_ID"]
     import rclpy
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=int(env["ROS_DOMAIN_ID"]))

@@ -69,16 +69,16 @@ def main(argv=None):
     print(f"montecarlo: {args.runs} runs x {', '.join(guidances)} on {args.jobs} processes, campaign "
           f"{args.campaign or 'default'}, out {args.out}", file=sys.stderr, flush=True)
     t0 = time.perf_counter()
-    results = []
+    results, done = [], dict.fromkeys(guidances, 0)
     bar = None if args.no_progress else _progress(len(jobs))
     ctx = get_context("fork" if sys.platform.startswith("linux") else "spawn")
     with ctx.Pool(args.jobs) as pool:
         for r in pool.imap_unordered(_one, jobs, chunksize=1):
             results.append(r)
+            done[r["guidance"]] += 1
             if bar is not None:
                 bar.update(1)
-                done = [x["miss_m"] for x in results if x["guidance"] == r["guidance"]]
-                bar.set_postfix_str(f"{r['guidance']} last {r['miss_m']:.1f} m, n={len(done)}")
+                bar.set_postfix_str(f"{r['guidance']} last {r['miss_m']:.1f} m, n={done[r['guidance']]}")
     if bar is not None:
         bar.close()
     wall = time.perf_counter() - t0

@@ -27,7 +27,7 @@ from parafoil_guidance.ros_interface import (
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
-from .core.closed_loop import Scenario, build_sim, known_wind, truth_wind
+from .core.closed_loop import Scenario, build_sim, known_wind, landing_errors, landing_state, truth_wind
 
 
 def declare_scenario(node):
@@ -183,22 +183,16 @@ class SimNode(Node):
     def _finish(self):
         self.done = True
         self.timer.cancel()
-        td = self.sim.touchdown
-        tr = self.sim.truth()
-        pos, vel, head = (td.position_m, td.velocity_mps, td.heading_rad) if td else (
-            tr["position_m"], tr["velocity_mps"], tr["heading_rad"])
-        herr = abs(math.degrees((head - self.psi_f + math.pi) % (2 * math.pi) - math.pi))
+        pos, vel, head, touched = landing_state(self.sim)
         values = {"t_s": float(self.sim.t), "x_m": float(pos[0]), "y_m": float(pos[1]),
-                  "miss_m": float(math.hypot(pos[0], pos[1])), "heading_error_deg": float(herr),
-                  "touchdown_vertical_mps": float(-vel[2]),
-                  "touchdown_horizontal_mps": float(math.hypot(vel[0], vel[1])),
-                  "held_steps": self.held_steps, "seed": self.scn.seed}
+                  **landing_errors(pos, vel, head, self.psi_f), "held_steps": self.held_steps, "seed": self.scn.seed}
         self._publish_clock(self.sim.t)
-        level, text = (0, "touchdown") if td else (2, "timeout before touchdown")
+        level, text = (0, "touchdown") if touched else (2, "timeout before touchdown")
         self.pub_td.publish(diagnostic_array(self.sim.t, "parafoil/touchdown", level, text, values))
         self.result = values
         self.get_logger().info(f"{text} at t={self.sim.t:.1f} s: miss {values['miss_m']:.2f} m, heading error "
-                               f"{herr:.1f} deg, vertical {values['touchdown_vertical_mps']:.2f} m/s")
+                               f"{values['heading_error_deg']:.1f} deg, "
+                               f"vertical {values['touchdown_vertical_mps']:.2f} m/s")
         if self.exit_on_touchdown:
             # give subscribers (recorder, launcher) a moment to receive the latched result
             self.create_timer(0.3, self._exit, clock=self._steady)

@@ -234,6 +234,7 @@ class ScpGuidance:
         self.settings = settings or ScpSettings()
         self._structs = {}
         self._solvers = {}
+        self._P_current = None   # the solver that holds the current plan's P (P is constant within a plan)
 
     def _structure(self, nodes):
         if nodes not in self._structs:
@@ -348,7 +349,7 @@ class ScpGuidance:
         phase, j_prev, iters, converged = (2 if warm_start is not None else 1), None, 0, False
         status, iter_times = "max_iterations", []
         air_psi = None
-        self._P_current = None   # P is constant within a plan: hand it to the solver once
+        self._P_current = None   # a new plan: its P must be handed to the solver once
         for it in range(st.max_iterations if max_iterations is None else max(1, max_iterations)):
             if time.perf_counter() - t_start > st.time_budget_s:
                 status = "time_budget"

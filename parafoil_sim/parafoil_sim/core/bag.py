@@ -45,10 +45,11 @@ def _dependencies(pkg, text):
         line = line.split("#", 1)[0].strip()
         if not line:
             continue
-        tok = line.split()[0]
-        base = re.sub(r"\[.*\]$", "", tok)
-        base = re.sub(r"<=\d+$", "", base)
-        if base in BUILTIN or "=" in line.split()[1:2] or len(line.split()) < 2:
+        parts = line.split()
+        if len(parts) < 2:
+            continue
+        base = re.sub(r"<=\d+$", "", re.sub(r"\[.*\]$", "", parts[0]))
+        if base in BUILTIN:   # constants ("byte OK=0") always have builtin types
             continue
         if "/" in base:
             p, n = base.split("/")[0], base.split("/")[-1]

@@ -68,6 +68,24 @@ def scenario_from_sim_yaml(path, **overrides):
     return Scenario(**kw)
 
 
+def landing_state(sim: Simulator):
+    """(position, velocity, heading, touched_down): at touchdown, or the current truth if none yet."""
+    td = sim.touchdown
+    if td is not None:
+        return td.position_m, td.velocity_mps, td.heading_rad, True
+    tr = sim.truth()
+    return tr["position_m"], tr["velocity_mps"], tr["heading_rad"], False
+
+
+def landing_errors(position, velocity, heading, landing_heading_rad):
+    """Miss from the target (the ENU origin), heading error to the landing heading, touchdown speeds."""
+    err = (heading - landing_heading_rad + math.pi) % (2 * math.pi) - math.pi
+    return {"miss_m": float(math.hypot(position[0], position[1])),
+            "heading_error_deg": float(abs(math.degrees(err))),
+            "touchdown_vertical_mps": float(-velocity[2]),
+            "touchdown_horizontal_mps": float(math.hypot(velocity[0], velocity[1]))}
+
+
 def truth_wind(scn: Scenario) -> WindProfile:
     return power_law_profile(scn.wind_speed_mps, scn.wind_from_rad, exponent=scn.shear_exponent,
                              top_m=max(3000.0, scn.z_m + 200.0), veer_rad_per_km=scn.veer_rad_per_km)
@@ -147,19 +165,12 @@ def run(scn: Scenario) -> dict:
             rec.append([sim.t, *tr["position_m"], tr["heading_rad"], cmd.left, cmd.right, ref[0], ref[1]])
             next_rec += scn.record_every_s
         nav = sim.step(cmd.left, cmd.right, dt)
-    td = sim.touchdown
-    if td is None:
+    pos, vel, head, touched = landing_state(sim)
+    if not touched:
         flags.add("timeout")
-        tr = sim.truth()
-        pos, vel, head = tr["position_m"], tr["velocity_mps"], tr["heading_rad"]
-    else:
-        pos, vel, head = td.position_m, td.velocity_mps, td.heading_rad
     hist = replanner.history if replanner else []
     return {
-        "seed": scn.seed, "guidance": scn.guidance,
-        "miss_m": float(math.hypot(pos[0], pos[1])),
-        "heading_error_deg": float(abs(math.degrees((head - psi_f + math.pi) % (2 * math.pi) - math.pi))),
-        "touchdown_vertical_mps": float(-vel[2]), "touchdown_horizontal_mps": float(math.hypot(vel[0], vel[1])),
+        "seed": scn.seed, "guidance": scn.guidance, **landing_errors(pos, vel, head, psi_f),
         "touchdown_x_m": float(pos[0]), "touchdown_y_m": float(pos[1]),
         "flight_time_s": float(sim.t), "wall_time_s": time.perf_counter() - wall0,
         "scp_iterations_max": int(max((h[1] for h in hist), default=0)),
