@@ -44,10 +44,6 @@ class ReplanSettings:
     # None = always the full margin
     margin_gust_reference_mps: float | None = 0.5
     time_margin_floor_s: float = 0.0  # no margin on the last this-many seconds
-    # wind margin: plan against a wind stronger by this much (m/s, along the surface wind), so
-    # plans keep the vehicle upwind; a gust that eats ground speed on the final leg into the wind is
-    # then recoverable, and each replan removes the excess (Delta w x time to go -> 0 at touchdown)
-    wind_margin_mps: float = 0.0
     # plan with profile + in-flight gust estimate and the filter's airspeed (wind_estimator.py).
     # Off by default: on the campaign it left the median miss unchanged, fattened the tail (the
     # ten worst runs: median 78 m vs 45 m) and doubled the touchdown heading error (21 vs 9 deg):
@@ -91,17 +87,12 @@ class Replanner:
         self.t_filter = t
 
     def planning_wind(self, wind, z):
-        """Known profile + in-flight gust estimate + wind margin (the wind the plan is made for)."""
+        """Known profile + optional in-flight corrections (the wind the plan is made for)."""
         w = self.wind_estimator.planning_wind(wind, z, self.sink) if self.s.estimate_gust else wind
         if self.s.estimate_wind_bias and not self.s.estimate_gust:
             b = self.wind_estimator.bias_mps
             w = WindProfile(w.altitude_m, w.east_mps + b[0], w.north_mps + b[1])
-        w0 = wind(0.0)
-        n = math.hypot(w0[0], w0[1])
-        if self.s.wind_margin_mps <= 0.0 or n < 0.5:
-            return w
-        m = self.s.wind_margin_mps / n
-        return WindProfile(w.altitude_m, w.east_mps + m * w0[0], w.north_mps + m * w0[1])
+        return w
 
     def _planning_sink(self, z):
         m, t_floor = self.s.time_margin, self.s.time_margin_floor_s
