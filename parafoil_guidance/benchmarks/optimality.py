@@ -7,7 +7,8 @@ feasible trajectories (heading linear in time between nodes, speed v(z(t)), wind
 along z(t), same 8-point quadrature), cost alpha1 ||p_N - p_f|| + alpha2 ||e(psi_N) - e_f|| +
 sum_k c_k ||v_k+1 e(psi_k+1) - v_k e(psi_k)||^2, constraint |psi_k+1 - psi_k| <= psidot_max dt_k.
 IPOPT is started from the SCP solution and from a straight-line guess; the better local optimum
-is the reference. Prints the ratio distribution and one JSON line.
+is the reference. Prints the ratio distribution (converged SCP plans, and all) and one JSON line.
+Usage: python parafoil_guidance/benchmarks/optimality.py [cases=20]
 """
 import json
 import os
@@ -32,8 +33,8 @@ def nlp_cost(problem, psi0_guesses, reach=False):
     disc = _Discretization(problem)
     d = g._plan_data(problem, disc, g._structure(problem.nodes))
     M = problem.nodes - 1
-    X = ca.MX.sym("psi", M)
-    s_miss = ca.MX.sym("s", 1)
+    X = ca.SX.sym("psi", M)
+    s_miss = ca.SX.sym("s", 1)
     psi = ca.vertcat(problem.heading_rad, X)
     pos = ca.DM(disc.x0 + disc.W.sum(0))
     dpsi = psi[1:] - psi[:-1]
@@ -61,7 +62,8 @@ def nlp_cost(problem, psi0_guesses, reach=False):
         lbg = np.concatenate([-disc.max_dpsi, [0.0]])
         ubg = np.concatenate([disc.max_dpsi, [np.inf]])
     solver = ca.nlpsol("s", "ipopt", {"x": ca.vertcat(X, s_miss), "f": J, "g": gcons},
-                       {"ipopt.print_level": 0, "print_time": 0, "ipopt.tol": 1e-8, "ipopt.max_iter": 500})
+                       {"ipopt.print_level": 0, "print_time": 0, "ipopt.tol": 1e-8, "ipopt.max_iter": 3000,
+                        "ipopt.mu_strategy": "adaptive"})
     best = np.inf
     for guess in psi0_guesses:
         p = disc.propagate(guess)
@@ -77,7 +79,7 @@ def nlp_cost(problem, psi0_guesses, reach=False):
 def main(cases=20, seed=11):
     rng = np.random.default_rng(seed)
     g = ScpGuidance()
-    ratios = []
+    ratios, conv = [], []
     for _ in range(cases):
         p = random_problem(rng)
         plan = g.solve(p)
@@ -85,15 +87,24 @@ def main(cases=20, seed=11):
         ref = nlp_cost(p, [plan.heading, straight], reach=plan.terminal_miss_m < 0.05)
         ratio = plan.cost / ref if np.isfinite(ref) else float("nan")   # nan: IPOPT found no solution
         ratios.append(ratio)
+        conv.append(plan.converged)
         print(f"scp {plan.cost:10.4f}  ipopt {ref:10.4f}  ratio {ratio:.4f}  "
               f"miss {plan.terminal_miss_m:8.2f} m  converged {plan.converged}", flush=True)
-    r = np.array(ratios)
-    ok = r[np.isfinite(r)]
-    res = {"cases": cases, "reference_solved": int(ok.size), "reference_failed": int(cases - ok.size)}
-    if ok.size:
-        res.update(ratio_median=float(np.median(ok)), ratio_p90=float(np.percentile(ok, 90)),
-                   ratio_max=float(ok.max()), ratio_min=float(ok.min()),
-                   within_2pct_of_solved=float(np.mean(ok <= 1.02)))
+    r, c = np.array(ratios), np.array(conv)
+    ok = np.isfinite(r)
+    res = {"cases": cases, "reference_solved": int(ok.sum()), "reference_failed": int(cases - ok.sum()),
+           "scp_converged": int(c.sum())}
+    # the issue's check is on converged SCP plans; plans stopped by the iteration cap are listed apart
+    for name, sel in (("converged", ok & c), ("all", ok)):
+        if sel.any():
+            x = r[sel]
+            res.update({f"{name}_cases": int(sel.sum()), f"{name}_ratio_median": float(np.median(x)),
+                        f"{name}_ratio_p90": float(np.percentile(x, 90)), f"{name}_ratio_max": float(x.max()),
+                        f"{name}_ratio_min": float(x.min()), f"{name}_within_2pct": float(np.mean(x <= 1.02))})
+    if (ok & c).any():
+        x = r[ok & c]
+        print(f"converged SCP plans: {x.size}; cost / IPOPT median {np.median(x):.4f}, p90 "
+              f"{np.percentile(x, 90):.4f}, max {x.max():.4f}; within 2 %: {np.mean(x <= 1.02):.0%}")
     print(json.dumps(res))
     return res
 

@@ -32,6 +32,15 @@ class Weights:
     heading: float = 10.0
     eps_h: float | None = None
 
+    def __post_init__(self):
+        ok = lambda v: isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)  # noqa: E731
+        if not ok(self.miss) or self.miss <= 0:
+            raise ProblemError(f"weights.miss must be a positive number (got {self.miss!r})")
+        if not ok(self.heading) or self.heading < 0:
+            raise ProblemError(f"weights.heading must be a number >= 0 (got {self.heading!r})")
+        if self.eps_h is not None and (not ok(self.eps_h) or self.eps_h <= 0):
+            raise ProblemError(f"weights.eps_h must be a positive number (got {self.eps_h!r})")
+
 
 @dataclass(frozen=True)
 class GuidanceProblem:
@@ -50,7 +59,7 @@ class GuidanceProblem:
     final_altitude_m: float = 0.0
     t0_s: float = 0.0
     weights: Weights = field(default_factory=Weights)
-    eps_h_mps: float | None = None   # speed slack of SCP phase 1; default 0.05 * airspeed
+    eps_h_mps: float | None = None   # speed slack of SCP phase 1; default 0.02 * airspeed
     eps_u_mps: float | None = None   # trust region; default 0.35 * airspeed
     # final approach (beyond the paper): over the last final_approach_s of the plan the turn-rate
     # bound drops to final_approach_turn_rate_rps, so the plan lines up on its final heading early
@@ -98,9 +107,12 @@ class GuidanceProblem:
 
     @property
     def speed_slack_mps(self):
-        """Phase-1 eps_h. Larger converges in fewer iterations (the lower-bound half-plane and
-        the ||u|| <= v + eps_h disc bound each step to about 2 sqrt(v eps_h)); phase 2 removes it."""
-        return self.eps_h_mps if self.eps_h_mps is not None else 0.05 * self.airspeed_mps
+        """Phase-1 eps_h. Larger settles the convex model's cost in fewer iterations (the
+        lower-bound half-plane and the ||u|| <= v + eps_h disc bound each step to about
+        2 sqrt(v eps_h)), but the flown trajectory (|u| = v) then converges only linearly to it;
+        phase 2 removes the slack. 0.02 v: on the 120 benchmark cases 88 % converge within 35
+        iterations (83 % at 0.05 v, 95 % at 0.01 v with 2 more iterations in the median)."""
+        return self.eps_h_mps if self.eps_h_mps is not None else 0.02 * self.airspeed_mps
 
     @classmethod
     def from_dict(cls, d):

@@ -47,6 +47,7 @@ class ScpSettings:
     rel_tol: float = 1e-3          # stop on relative cost change (paper Sec. 3.2) ...
     abs_tol: float = 1e-3          # ... with an absolute floor (1e-3 = 10 um of miss at alpha1 = 100)
     fast_solver: bool = True       # equilibration/iterative refinement off; robust retry on failure
+    reach_m: float = 1.0           # a cold plan missing by more tries the other first-turn direction
 
 
 @dataclass
@@ -240,6 +241,7 @@ class ScpGuidance:
         self.settings = settings or ScpSettings()
         self._structs = {}
         self._solvers = {}
+        self._held = {}          # per solver: the A and b data it holds (for partial updates)
         self._P_current = None   # the solver that holds the current plan's P (P is constant within a plan)
 
     def _structure(self, nodes):
@@ -305,42 +307,50 @@ class ScpGuidance:
     # ------------------------------------------------------------- feasible
     def _true_cost(self, problem, disc, d, psi, e_f, air=None):
         pos = disc.propagate(psi, air)
-        miss = float(np.linalg.norm(pos[-1] - disc.target))
-        u = disc.v[:, None] * disc.unit(psi)
-        smooth = float(np.sum(d["c"] * np.sum(np.diff(u, axis=0) ** 2, axis=1)))
-        head = float(np.linalg.norm(disc.unit(psi[-1]) - e_f)) if problem.target_heading_rad is not None else 0.0
+        miss = math.hypot(pos[-1, 0] - disc.target[0], pos[-1, 1] - disc.target[1])
+        ux, uy = disc.v * np.cos(psi), disc.v * np.sin(psi)
+        dux, duy = ux[1:] - ux[:-1], uy[1:] - uy[:-1]
+        smooth = float(d["c"] @ (dux * dux + duy * duy))
+        head = (math.hypot(math.cos(psi[-1]) - e_f[0], math.sin(psi[-1]) - e_f[1])
+                if problem.target_heading_rad is not None else 0.0)
         w = problem.weights
         return w.miss * miss + w.heading * head + smooth, pos, miss
 
     @staticmethod
-    def _rate_limited(psi_guess, psi0, max_dpsi):
-        """Headings through the turn-rate limiter (sequential: pure floats, 10x numpy's per-element cost)."""
+    def _rate_limited(psi_guess, psi0, max_dpsi, wrap=True):
+        """Headings through the turn-rate limiter (sequential: pure floats, 10x numpy's per-element cost).
+        wrap: follow each guessed heading the shorter way round (atan2 headings); False: follow
+        the unwrapped guess as given (a cold guess that turns a chosen way)."""
         guess, lim = psi_guess.tolist(), max_dpsi.tolist()
         out = [float(psi0)]
         two_pi, pi = 2.0 * math.pi, math.pi
         prev = out[0]
         for k in range(len(guess) - 1):
-            d = (guess[k + 1] - prev + pi) % two_pi - pi
+            d = (guess[k + 1] - prev + pi) % two_pi - pi if wrap else guess[k + 1] - prev
             m = lim[k]
             prev = prev + (m if d > m else -m if d < -m else d)
             out.append(prev)
         return np.array(out)
 
-    def initial_headings(self, problem, disc, warm_start: Plan | None):
+    def initial_headings(self, problem, disc, warm_start: Plan | None, turn_sign: float = 0.0):
         """First iterate. Cold: turn (rate-limited) onto the bearing to the target, and onto the
         landing heading for the last 30 % of the nodes; a feasible flight like the paper's
         zero-input start (constant heading), but one that already heads for the target: on 80
         benchmark cases the median SCP iterations fell from 20 to 14 and 75 instead of 67 converged,
         median cost unchanged; one case the zero-input start left 526 m further from the target.
+        turn_sign (+1 left, -1 right) forces the direction of the first turn; 0: the shorter way.
         Warm: the previous plan re-anchored at the current heading."""
         n = problem.nodes
         if warm_start is None or len(warm_start.t) < 2:
             to_target = math.atan2(problem.target_y_m - problem.y_m, problem.target_x_m - problem.x_m)
-            psi = problem.heading_rad + float(wrap_pi(to_target - problem.heading_rad))
+            turn = float(wrap_pi(to_target - problem.heading_rad))
+            if turn_sign * turn < 0:
+                turn += math.copysign(2.0 * math.pi, turn_sign)
+            psi = problem.heading_rad + turn
             guess = np.full(n, psi)
             if problem.target_heading_rad is not None:
                 guess[int(0.7 * n):] = psi + float(wrap_pi(problem.target_heading_rad - psi))
-            return self._rate_limited(guess, problem.heading_rad, disc.max_dpsi * 0.999)
+            return self._rate_limited(guess, problem.heading_rad, disc.max_dpsi * 0.999, wrap=False)
         guess = np.interp(disc.t, warm_start.t, warm_start.heading)
         # keep the tail of the old plan shape if the new horizon is longer (hold last heading)
         return self._rate_limited(guess, problem.heading_rad, disc.max_dpsi * 0.999)
@@ -349,7 +359,27 @@ class ScpGuidance:
     def solve(self, problem: GuidanceProblem, warm_start: Plan | None = None,
               max_iterations: int | None = None) -> Plan:
         """Plan from the current state; never raises on numerical trouble (status says why).
-        max_iterations overrides the settings' cap for this solve (in-flight warm replans)."""
+        max_iterations overrides the settings' cap for this solve (in-flight warm replans).
+
+        A cold plan that cannot reach the target after a first turn of more than 90 deg is
+        solved again turning the other way, and the cheaper plan is kept: the two directions are
+        different local optima (on 40 optimality cases one plan missed by 52 m turning right
+        where turning left misses by 29 m). Its diagnostics cover both solves."""
+        plan = self._solve(problem, warm_start, max_iterations)
+        if warm_start is not None or plan.terminal_miss_m <= self.settings.reach_m:
+            return plan
+        to_target = math.atan2(problem.target_y_m - problem.y_m, problem.target_x_m - problem.x_m)
+        turn = float(wrap_pi(to_target - problem.heading_rad))
+        if abs(turn) <= 0.5 * math.pi:
+            return plan
+        other = self._solve(problem, None, max_iterations, turn_sign=-math.copysign(1.0, turn))
+        best = other if other.cost < plan.cost else plan
+        best.iterations = plan.iterations + other.iterations
+        best.solve_time_s = plan.solve_time_s + other.solve_time_s
+        best.iteration_times_s = list(plan.iteration_times_s) + list(other.iteration_times_s)
+        return best
+
+    def _solve(self, problem, warm_start, max_iterations, turn_sign=0.0):
         t_start = time.perf_counter()
         st = self.settings
         disc = _Discretization(problem)
@@ -361,7 +391,7 @@ class ScpGuidance:
         alpha2 = w.heading if psi_f is not None else 0.0
         u0 = disc.v[0] * np.array([math.cos(problem.heading_rad), math.sin(problem.heading_rad)])
 
-        psi = self.initial_headings(problem, disc, warm_start)
+        psi = self.initial_headings(problem, disc, warm_start, turn_sign)
         ubar = disc.v[:, None] * disc.unit(psi)
         best_cost, best_pos, best_miss = self._true_cost(problem, disc, d, psi, e_f)
         best_psi = psi.copy()
@@ -371,12 +401,17 @@ class ScpGuidance:
         q[cs.i_miss], q[cs.i_head] = w.miss, alpha2
         offset = float(d["c"][0] * u0 @ u0)
         alpha5 = w.eps_h if w.eps_h is not None else 2.0 * w.miss * (disc.t[-1] - disc.t[0])
-        P = cs.P(d["P_vals"])
+        # The conic solver sees the cost in metres of terminal miss (divided by alpha1): with
+        # alpha1 = 100 its interior point needs 12 instead of 14 iterations (median, 457 captured
+        # subproblems) for the same solutions; obj_val is scaled back below.
+        scale = 1.0 / w.miss
+        P = cs.P(d["P_vals"] * scale)
         A_plan, b_plan = self._A_plan(cs, d, disc), self._b_plan(cs, problem, d, disc, u0, e_f)
         miss_const = (disc.x0 + disc.W.sum(0), d["beta"][0] * u0, disc.target)
         solver = None
         # a warm start is already near the previous optimum: go straight to phase 2 (eps_h penalised)
         phase, j_prev, iters, converged = (2 if warm_start is not None else 1), None, 0, False
+        cost_prev = best_cost
         status, iter_times = "max_iterations", []
         air_psi = None
         self._P_current = None   # a new plan: its P must be handed to the solver once
@@ -396,7 +431,7 @@ class ScpGuidance:
             b = self._b_iteration(cs, b_plan, miss_const, defect, ubar)
             q[cs.i_eps] = alpha5 if phase == 2 else 0.0
             key = problem.nodes
-            sol, solver = self._solve_conic(key, cs, P, q, A_data, b, solver)
+            sol, solver = self._solve_conic(key, cs, P, q * scale, A_data, b, solver)
             iters += 1
             if sol is None:
                 status = "solver_failure"
@@ -405,19 +440,23 @@ class ScpGuidance:
             x = np.asarray(sol.x)
             ubar = np.vstack([u0, x[:2 * cs.M].reshape(cs.M, 2)])
             psi = self._rate_limited(np.arctan2(ubar[:, 1], ubar[:, 0]), problem.heading_rad, disc.max_dpsi)
-            j = float(sol.obj_val) + offset
+            j = float(sol.obj_val) / scale + offset
             air_psi = disc.air_displacement(psi)   # reused by the next iteration's defect
             cost, pos, miss = self._true_cost(problem, disc, d, psi, e_f, air_psi)
             if cost <= best_cost or phase == 2:
                 best_cost, best_pos, best_miss, best_psi = cost, pos, miss, psi.copy()
             iter_times.append(time.perf_counter() - ti)
-            if j_prev is not None and abs(j - j_prev) <= st.rel_tol * abs(j_prev) + st.abs_tol:
+            settled = lambda a, b: abs(a - b) <= st.rel_tol * abs(b) + st.abs_tol  # noqa: E731
+            if j_prev is not None and settled(j, j_prev):
                 if phase == 1:
                     phase, j_prev = 2, None
                     continue
-                converged, status = True, "converged"
-                break
-            j_prev = j
+                # converged when the flown (feasible) cost has settled too: the convex model's
+                # cost settles first while the flown miss still shrinks linearly (phase 1 slack)
+                if settled(cost, cost_prev):
+                    converged, status = True, "converged"
+                    break
+            j_prev, cost_prev = j, cost
             if phase == 1 and it + 1 >= st.max_phase1_iterations:
                 phase, j_prev = 2, None
         return self._make_plan(problem, disc, best_psi, best_pos, best_cost, best_miss, iters,
@@ -433,13 +472,20 @@ class ScpGuidance:
                 if s is None:
                     s = clarabel.DefaultSolver(P, q, cs.A(A_data), b, cs.cones, _settings(fast))
                     self._solvers[skey] = s
-                elif self._P_current is s:
-                    s.update(q=q, A=A_data, b=b)
                 else:
-                    s.update(P=P.data, q=q, A=A_data, b=b)
+                    held_A, held_b = self._held[skey]
+                    # only the entries that changed (the lower-bound rows of A, the defect and
+                    # trust-region rows of b within a plan): 4x less update time, same solution bits
+                    ai, bi = np.flatnonzero(A_data != held_A), np.flatnonzero(b != held_b)
+                    if self._P_current is s:
+                        s.update(q=q, A=(ai, A_data[ai]), b=(bi, b[bi]))
+                    else:
+                        s.update(P=P.data, q=q, A=(ai, A_data[ai]), b=(bi, b[bi]))
+                self._held[skey] = (A_data, b)
                 sol = s.solve()
             except Exception:  # noqa: BLE001 - solver errors become a status, never a crash
                 self._solvers.pop(skey, None)
+                self._held.pop(skey, None)
                 continue
             self._P_current = s
             if str(sol.status) in ("Solved", "AlmostSolved") and np.all(np.isfinite(sol.x)):
