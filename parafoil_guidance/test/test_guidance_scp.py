@@ -139,3 +139,40 @@ def test_warm_start_replan_is_fast_and_consistent():
     check_plan(p2, warm)
     assert warm.terminal_miss_m < 1.0
     assert warm.iterations < cold.iterations
+
+
+def test_reused_solver_gives_the_plans_of_fresh_solvers():
+    """The planner keeps one Clarabel solver and sends it only the data entries that changed; a
+    fresh planner per problem (full data) must give the same plans, bit for bit."""
+    rng = np.random.default_rng(5)
+    problems = [random_problem(rng) for _ in range(4)]
+    reused = ScpGuidance()
+    for p in problems + problems[:2]:
+        a, b = reused.solve(p), ScpGuidance().solve(p)
+        assert a.iterations == b.iterations and a.status == b.status
+        assert np.array_equal(a.heading, b.heading) and a.cost == b.cost
+
+
+def test_unreachable_cold_plan_keeps_the_better_turn_direction():
+    """Target behind the vehicle and out of reach: turning left and right are two local optima;
+    the plan is the cheaper of the two single-direction solves (here the left turn, 29 m vs 52 m,
+    found by IPOPT first: benchmarks/optimality.py)."""
+    rng = np.random.default_rng(11)
+    problem = [random_problem(rng) for _ in range(22)][21]
+    g = ScpGuidance()
+    left = g._solve(problem, None, None, turn_sign=1.0)
+    right = g._solve(problem, None, None, turn_sign=-1.0)
+    plan = g.solve(problem)
+    check_plan(problem, plan)
+    assert left.heading[-1] - left.heading[0] > math.pi / 2 > -math.pi / 2 > right.heading[-1] - right.heading[0]
+    assert plan.cost == min(left.cost, right.cost)
+    assert plan.terminal_miss_m < 30.0 < 50.0 < right.terminal_miss_m
+    assert plan.iterations == left.iterations + right.iterations
+
+
+def test_invalid_weights_are_a_clear_error():
+    from parafoil_guidance.core.problem import ProblemError, Weights
+    for bad in (dict(miss=0.0), dict(miss=-1.0), dict(miss=float("nan")), dict(heading=-1.0),
+                dict(eps_h=0.0), dict(heading=float("inf"))):
+        with pytest.raises(ProblemError, match="weights"):
+            Weights(**bad)
