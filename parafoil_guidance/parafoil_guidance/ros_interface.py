@@ -247,6 +247,12 @@ def declare(node, name, default, description, low=None, high=None, choices=None,
     return value
 
 
+def _ignore_stop_signals():
+    import signal
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, signal.SIG_IGN)
+
+
 def run_node(factory, args=None, name="node"):
     """main() body shared by the nodes: init, spin, clean shutdown on SIGINT/SIGTERM; a rejected
     parameter prints one clear line and exits 2."""
@@ -268,6 +274,9 @@ def run_node(factory, args=None, name="node"):
         if node is not None:
             close = getattr(node, "close", None)
             if close:
+                # a second SIGINT/SIGTERM (a launcher signalling the process group while `ros2 run`
+                # also forwards it) must not interrupt the close: it truncated a bag mid-chunk
+                _ignore_stop_signals()
                 close()
             node.destroy_node()
         if rclpy.ok():

@@ -56,3 +56,32 @@ def test_times_cross_ros_bit_identically():
     back = plan_from_trajectory(plan_msgs(plan)[1])
     assert np.array_equal(back.t, plan.t) and np.array_equal(back.x, plan.x) and np.array_equal(back.y, plan.y)
     assert np.array_equal(ros_time_s(plan.t), plan.t)
+
+
+def test_a_second_stop_signal_does_not_interrupt_the_close(tmp_path):
+    """A launcher signals the process group and `ros2 run` forwards the signal too: the node gets
+    SIGINT twice. The second one, arriving while close() writes the log, must not cut it short."""
+    import subprocess
+    import sys
+    import textwrap
+    marker = tmp_path / "closed"
+    script = textwrap.dedent(f"""
+        import os, signal, time
+        import rclpy.node
+        from parafoil_guidance.ros_interface import run_node
+
+        class N(rclpy.node.Node):
+            def __init__(self):
+                super().__init__("close_probe")
+                self.create_timer(0.05, lambda: os.kill(os.getpid(), signal.SIGINT))
+
+            def close(self):
+                os.kill(os.getpid(), signal.SIGINT)   # the second signal, mid-close
+                time.sleep(0.2)
+                open({str(marker)!r}, "w").write("ok")
+
+        raise SystemExit(run_node(N, name="probe"))
+    """)
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert marker.read_text() == "ok"
