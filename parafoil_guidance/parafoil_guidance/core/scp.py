@@ -447,15 +447,16 @@ class ScpGuidance:
                 best_cost, best_pos, best_miss, best_psi = cost, pos, miss, psi.copy()
             iter_times.append(time.perf_counter() - ti)
             settled = lambda a, b: abs(a - b) <= st.rel_tol * abs(b) + st.abs_tol  # noqa: E731
-            if j_prev is not None and settled(j, j_prev):
-                if phase == 1:
-                    phase, j_prev = 2, None
-                    continue
-                # converged when the flown (feasible) cost has settled too: the convex model's
-                # cost settles first while the flown miss still shrinks linearly (phase 1 slack)
-                if settled(cost, cost_prev):
-                    converged, status = True, "converged"
-                    break
+            if phase == 1 and j_prev is not None and settled(j, j_prev):
+                phase, j_prev, cost_prev = 2, None, cost
+                continue
+            # phase 2 converged: the flown (feasible) cost has settled, and the convex model has
+            # settled too or already equals the flight. The model's cost alone settles first in
+            # phase 1 while the flown miss still shrinks linearly (the slack lets ||u|| < v).
+            if phase == 2 and settled(cost, cost_prev) and (
+                    settled(j, cost) or (j_prev is not None and settled(j, j_prev))):
+                converged, status = True, "converged"
+                break
             j_prev, cost_prev = j, cost
             if phase == 1 and it + 1 >= st.max_phase1_iterations:
                 phase, j_prev = 2, None
