@@ -15,6 +15,9 @@ parafoil_guidance:
     heading_weight: 1000.0
     time_margin: 0.2
     time_margin_floor_s: 8.0      # no energy margin on the last 8 s
+    margin_gust_floor_mps: 0.4    # margin scaled by (gust RMS - 0.4) / (0.8 - 0.4), clipped to [0, 1]
+    margin_gust_reference_mps: 0.8
+    turn_accel_weight: 0.0        # > 0: penalise turn acceleration, plans start from the current turn
     estimate_gust: true           # plan with the in-flight gust estimate (decaying over the plan)
     estimate_wind_bias: false     # true: correct the known wind by the in-flight forecast-error estimate
     scp_max_iterations: 35        # the paper: < 35 iterations

@@ -176,3 +176,42 @@ def test_invalid_weights_are_a_clear_error():
                 dict(eps_h=0.0), dict(heading=float("inf"))):
         with pytest.raises(ProblemError, match="weights"):
             Weights(**bad)
+
+
+def test_turn_acceleration_penalty_of_a_steady_turn_matches_its_closed_form():
+    """w * integral ||u_ddot||^2 / v^2 dt = w * integral (psi_ddot^2 + psi_dot^4) dt: a steady turn at
+    r that starts at the turn rate being flown costs w r^4 T (speed varies ~1 % here: 2 % tolerance)."""
+    import dataclasses
+
+    from parafoil_guidance.core.problem import Weights
+    from parafoil_guidance.core.scp import _Discretization
+    base = GuidanceProblem(x_m=0, y_m=0, z_m=300, heading_rad=0.3, target_x_m=0, target_y_m=0,
+                           target_heading_rad=None, airspeed_mps=7.0, sink_rate_mps=3.0,
+                           max_turn_rate_rps=0.3, nodes=160)   # fine grid: chord error r dt / 12 ~ 0.3 %
+    r, w = 0.2, 50.0
+    g = ScpGuidance()
+    costs = {}
+    for wa in (0.0, w):
+        p = dataclasses.replace(base, weights=Weights(turn_accel=wa), turn_rate_rps=r)
+        disc = _Discretization(p)
+        cs = g._structure(p.nodes, 2 if wa > 0 else 1)
+        d = g._plan_data(p, disc, cs)
+        psi = p.heading_rad + r * (disc.t - disc.t[0])
+        costs[wa] = g._true_cost(p, disc, d, psi, np.zeros(2))[0]
+    # the penalty's quadrature covers the interior nodes: T less half of the first and last steps
+    T = float(disc.t[-1] - disc.t[0]) - 0.5 * float(disc.dt[0] + disc.dt[-1])
+    assert costs[w] - costs[0.0] == pytest.approx(w * r ** 4 * T, rel=0.02)
+
+
+def test_plans_start_from_the_turn_being_flown_with_a_turn_acceleration_weight():
+    import dataclasses
+
+    from parafoil_guidance.core.problem import Weights
+    problem = dataclasses.replace(reachable_problem(np.random.default_rng(1)), turn_rate_rps=0.1)
+    gaps = []
+    for wa in (0.0, 10.0, 100.0, 1000.0):
+        plan = PLANNER.solve(dataclasses.replace(problem, weights=Weights(turn_accel=wa)))
+        check_plan(problem, plan)
+        assert plan.terminal_miss_m < 1.0
+        gaps.append(abs(plan.turn_rate[0] - 0.1))
+    assert all(gap < 0.3 * gaps[0] for gap in gaps[1:]), gaps

@@ -31,6 +31,7 @@ class Weights:
     miss: float = 100.0
     heading: float = 10.0
     eps_h: float | None = None
+    turn_accel: float = 0.0        # per rad^2 s^-3 of integrated psi_ddot^2 (beyond the paper; 0: off)
 
     def __post_init__(self):
         ok = lambda v: isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)  # noqa: E731
@@ -38,6 +39,8 @@ class Weights:
             raise ProblemError(f"weights.miss must be a positive number (got {self.miss!r})")
         if not ok(self.heading) or self.heading < 0:
             raise ProblemError(f"weights.heading must be a number >= 0 (got {self.heading!r})")
+        if not ok(self.turn_accel) or self.turn_accel < 0:
+            raise ProblemError(f"weights.turn_accel must be a number >= 0 (got {self.turn_accel!r})")
         if self.eps_h is not None and (not ok(self.eps_h) or self.eps_h <= 0):
             raise ProblemError(f"weights.eps_h must be a positive number (got {self.eps_h!r})")
 
@@ -66,6 +69,8 @@ class GuidanceProblem:
     # (a straight final into the wind, as flown in practice) instead of turning until touchdown
     final_approach_s: float = 0.0
     final_approach_turn_rate_rps: float = 0.05
+    # turn rate being flown now (rad/s): with weights.turn_accel > 0 the plan starts from it
+    turn_rate_rps: float | None = None
 
     def __post_init__(self):
         def finite(name, value):
@@ -78,6 +83,8 @@ class GuidanceProblem:
             finite(name, getattr(self, name))
         if self.target_heading_rad is not None:
             finite("target_heading_rad", self.target_heading_rad)
+        if self.turn_rate_rps is not None:
+            finite("turn_rate_rps", self.turn_rate_rps)
         if self.airspeed_mps <= 0:
             raise ProblemError("airspeed_mps must be positive")
         if self.sink_rate_mps <= 0:
@@ -157,7 +164,8 @@ class GuidanceProblem:
         if isinstance(nodes, bool) or not isinstance(nodes, int):
             raise ProblemError(f"field 'nodes' must be an integer (got {nodes!r})")
         w = d.get("weights") or {}
-        weights = Weights(**{k: num(w[k], "weights." + k) for k in ("miss", "heading", "eps_h") if k in w})
+        weights = Weights(**{k: num(w[k], "weights." + k) for k in ("miss", "heading", "eps_h", "turn_accel")
+                             if k in w})
         target_heading = tgt.get("heading") if isinstance(tgt, dict) else None
         return cls(
             x_m=get(ini, "x", "initial."), y_m=get(ini, "y", "initial."), z_m=get(ini, "z", "initial."),

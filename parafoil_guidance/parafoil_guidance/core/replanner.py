@@ -37,15 +37,24 @@ class ReplanSettings:
     # of touchdown heading like 1.7 m of miss: on 40 campaign seeds (100-139) the median heading
     # error went 22 -> 5 deg (weight 100 -> 1000) with the median miss unchanged (13.0 / 13.9 m)
     heading_weight: float = 1000.0
+    # SCP weight of the integrated turn acceleration, plans starting from the turn being flown
+    # (0: the paper's cost). Seeds 0-99, light turbulence: median / p95 miss 10.4 / 36.5 m at 0,
+    # 11.4 / 32.0 (30), 11.8 / 31.5 (300), 11.1 / 30.8 m (3000): within noise, so off by default
+    turn_accel_weight: float = 0.0
     # energy margin: plans use this fraction less than the time left (the plan's sink rate is
     # raised to match), so a headwind gust that costs distance is recoverable; the excess shrinks
     # with the time to go (m x T) and each replan removes it
     time_margin: float = 0.2
-    # the margin is scaled by (estimated gust RMS / this), capped at 1: gusts are what eats it, so
-    # calm air gets less (a fixed margin landed 9 m long in calm air, this ~5 m); with 1.0 m/s
-    # the margin shrank in light turbulence too and the touchdown heading error doubled (40 runs);
-    # None = always the full margin
-    margin_gust_reference_mps: float | None = 0.5
+    # the margin is scaled by the estimated gust RMS: m * clip((rms - floor) / (reference - floor),
+    # 0, 1). Gusts are what eat the margin, and a surplus is spent in S-turns near the ground that
+    # cost cross-track accuracy. The floor is the RMS the estimator reports in still air
+    # (navigation noise and the 4-DOF model's errors: 0.27-0.46 m/s median by altitude band on 20
+    # calm flights; light turbulence 1.0-1.4 m/s). Campaign seeds 0-99: calm air (turbulence none,
+    # navigation noise on) median / p95 miss 4.8 / 9.5 m with (0, 0.5) -> 1.2 / 4.0 m with
+    # (0.4, 0.8); light turbulence 10.4 / 36.5 -> 10.3 / 37.9 m (unchanged: the margin stays full).
+    # reference None = always the full margin
+    margin_gust_reference_mps: float | None = 0.8
+    margin_gust_floor_mps: float = 0.4
     # no margin on the last this-many seconds: a surplus still held when the plan can no longer
     # spend it (final approach, heading weight) lands long; on seeds 0-39 / 100-139 the median
     # miss went 14.9 / 13.9 m -> 9.5 / 11.3 m (p95 36.6 / 25.3 -> 34.5 / 23.0) with 8 s
@@ -102,7 +111,9 @@ class Replanner:
     def _planning_sink(self, z):
         m, t_floor = self.s.time_margin, self.s.time_margin_floor_s
         if self.s.margin_gust_reference_mps:
-            m *= min(1.0, self.wind_estimator.gust_rms_mps / self.s.margin_gust_reference_mps)
+            lo = self.s.margin_gust_floor_mps
+            m *= min(1.0, max(0.0, (self.wind_estimator.gust_rms_mps - lo) /
+                                   max(self.s.margin_gust_reference_mps - lo, 1e-6)))
         if m <= 0.0:
             return self.sink
         t_rem = float(DescentModel(z, 1.0, self.sink).time_at_altitude_s(0.0))
@@ -140,7 +151,9 @@ class Replanner:
                 airspeed_mps=self.airspeed, sink_rate_mps=self._planning_sink(z),
                 max_turn_rate_rps=self.s.max_turn_rate_rps,
                 wind=self.planning_wind(wind, z),
-                weights=Weights(miss=self.s.miss_weight, heading=self.s.heading_weight),
+                weights=Weights(miss=self.s.miss_weight, heading=self.s.heading_weight,
+                                turn_accel=self.s.turn_accel_weight),
+                turn_rate_rps=self.plan.sample(t)[3] if self.plan is not None else None,
                 nodes=self.s.nodes, t0_s=float(t), final_approach_s=self.s.final_approach_s,
                 final_approach_turn_rate_rps=self.s.final_approach_turn_rate_rps)
         except ProblemError as e:

@@ -130,8 +130,9 @@ class _Discretization:
 class _ConicStructure:
     """Sparsity pattern and cones for N nodes; values are filled per plan / iteration."""
 
-    def __init__(self, nodes):
+    def __init__(self, nodes, band=1):
         M = nodes - 1
+        self.band = band   # P couples u_k with u_k+1 (turn rate), and u_k+2 with a turn-acceleration term
         self.M = M
         self.n = 2 * M + 3
         self.i_miss, self.i_head, self.i_eps = 2 * M, 2 * M + 1, 2 * M + 2
@@ -206,7 +207,12 @@ class _ConicStructure:
             for d in range(2):
                 prow.append(2 * k + d)
                 pcol.append(2 * (k + 1) + d)
+        for k in range(M - 2 if band >= 2 else 0):
+            for d in range(2):
+                prow.append(2 * k + d)
+                pcol.append(2 * (k + 2) + d)
         prow, pcol = np.array(prow), np.array(pcol)
+        self.P_rows, self.P_cols = prow, pcol
         ids = np.arange(1, len(prow) + 1, dtype=float)
         pcsc = sparse.csc_matrix((ids, (prow, pcol)), shape=(self.n, self.n))
         self.P_perm = pcsc.data.astype(int) - 1
@@ -244,10 +250,10 @@ class ScpGuidance:
         self._held = {}          # per solver: the A and b data it holds (for partial updates)
         self._P_current = None   # the solver that holds the current plan's P (P is constant within a plan)
 
-    def _structure(self, nodes):
-        if nodes not in self._structs:
-            self._structs[nodes] = _ConicStructure(nodes)
-        return self._structs[nodes]
+    def _structure(self, nodes, band=1):
+        if (nodes, band) not in self._structs:
+            self._structs[(nodes, band)] = _ConicStructure(nodes, band)
+        return self._structs[(nodes, band)]
 
     # ------------------------------------------------------------------ data
     def _plan_data(self, problem, disc, cs):
@@ -266,7 +272,44 @@ class ScpGuidance:
         pdiag[:] = (2.0 * (cdiag + cdiag_next))[:, None]
         poff = np.repeat(-2.0 * c[1:], 2)
         P_vals = np.concatenate([pdiag.ravel(), poff])
-        return dict(c=c, rho=rho, beta=beta, P_vals=P_vals, eps_max=eps_max)
+        out = dict(c=c, rho=rho, beta=beta, P_vals=P_vals, eps_max=eps_max, acc=None)
+        if cs.band >= 2:
+            out["acc"] = self._turn_accel_terms(problem, disc)
+        return out
+
+    @staticmethod
+    def _turn_accel_terms(problem, disc):
+        """Turn-acceleration penalty w_a * integral of psi_ddot^2 dt (beyond the paper): the 6-DOF
+        canopy reaches a turn rate through roll, about a second, so a plan that reverses its turn
+        between two nodes is not flown as planned. e_k = (u_k+1 - u_k)/dt_k - (u_k - u_k-1)/dt_k-1
+        ~ v_k psi_ddot_k dtbar_k, so the integral is sum ||e_k||^2 / (v_k^2 dtbar_k). With the
+        current turn rate r0 known, e_0 = (u_1 - u_0)/dt_0 - v_0 r0 perp(psi_0) makes the plan
+        start from the turn being flown. Returns (D, g, const): cost = sum g (D u_1..M + const)^2."""
+        dt, v = disc.dt, disc.v
+        M = len(dt)
+        rows = []   # (weight, [(node j, coefficient)], constant vector)
+        for k in range(1, M):
+            a, c = 1.0 / dt[k], 1.0 / dt[k - 1]
+            rows.append((problem.weights.turn_accel / (v[k] ** 2 * 0.5 * (dt[k] + dt[k - 1])),
+                         [(k + 1, a), (k, -(a + c)), (k - 1, c)], np.zeros(2)))
+        if problem.turn_rate_rps is not None:
+            psi0 = problem.heading_rad
+            udot0 = v[0] * problem.turn_rate_rps * np.array([-math.sin(psi0), math.cos(psi0)])
+            rows.append((problem.weights.turn_accel / (v[0] ** 2 * 0.5 * dt[0]),
+                         [(1, 1.0 / dt[0]), (0, -1.0 / dt[0])], -udot0))
+        u0 = v[0] * np.array([math.cos(problem.heading_rad), math.sin(problem.heading_rad)])
+        D = np.zeros((2 * len(rows), 2 * M))
+        const = np.zeros(2 * len(rows))
+        g = np.zeros(2 * len(rows))
+        for r, (weight, terms, c0) in enumerate(rows):
+            g[2 * r:2 * r + 2] = weight
+            const[2 * r:2 * r + 2] = c0
+            for j, coef in terms:
+                if j == 0:
+                    const[2 * r:2 * r + 2] += coef * u0
+                else:
+                    D[2 * r, 2 * (j - 1)] = D[2 * r + 1, 2 * (j - 1) + 1] = coef
+        return D, g, const
 
     def _A_plan(self, cs, d, disc):
         """A's values (CSC data order) for one plan; the lower-bound rows are set per iteration."""
@@ -311,6 +354,10 @@ class ScpGuidance:
         ux, uy = disc.v * np.cos(psi), disc.v * np.sin(psi)
         dux, duy = ux[1:] - ux[:-1], uy[1:] - uy[:-1]
         smooth = float(d["c"] @ (dux * dux + duy * duy))
+        if d["acc"] is not None:
+            D, g, const = d["acc"]
+            e = D @ np.column_stack([ux[1:], uy[1:]]).ravel() + const
+            smooth += float(g @ (e * e))
         head = (math.hypot(math.cos(psi[-1]) - e_f[0], math.sin(psi[-1]) - e_f[1])
                 if problem.target_heading_rad is not None else 0.0)
         w = problem.weights
@@ -383,7 +430,7 @@ class ScpGuidance:
         t_start = time.perf_counter()
         st = self.settings
         disc = _Discretization(problem)
-        cs = self._structure(problem.nodes)
+        cs = self._structure(problem.nodes, 2 if problem.weights.turn_accel > 0 else 1)
         d = self._plan_data(problem, disc, cs)
         psi_f = problem.target_heading_rad
         e_f = np.array([math.cos(psi_f), math.sin(psi_f)]) if psi_f is not None else np.zeros(2)
@@ -405,7 +452,14 @@ class ScpGuidance:
         # alpha1 = 100 its interior point needs 12 instead of 14 iterations (median, 457 captured
         # subproblems) for the same solutions; obj_val is scaled back below.
         scale = 1.0 / w.miss
-        P = cs.P(d["P_vals"] * scale)
+        P_vals = d["P_vals"]
+        if d["acc"] is not None:   # + 2 D^T G D (same-axis entries within two nodes: the band-2 pattern)
+            D, g, const = d["acc"]
+            H = 2.0 * D.T @ (g[:, None] * D)
+            P_vals = np.concatenate([P_vals, np.zeros(len(cs.P_rows) - len(P_vals))]) + H[cs.P_rows, cs.P_cols]
+            q[:2 * cs.M] += 2.0 * D.T @ (g * const)
+            offset += float(const @ (g * const))
+        P = cs.P(P_vals * scale)
         A_plan, b_plan = self._A_plan(cs, d, disc), self._b_plan(cs, problem, d, disc, u0, e_f)
         miss_const = (disc.x0 + disc.W.sum(0), d["beta"][0] * u0, disc.target)
         solver = None
@@ -430,7 +484,7 @@ class ScpGuidance:
             A_data = self._A_iteration(cs, A_plan, nhat)
             b = self._b_iteration(cs, b_plan, miss_const, defect, ubar)
             q[cs.i_eps] = alpha5 if phase == 2 else 0.0
-            key = problem.nodes
+            key = (problem.nodes, cs.band)
             sol, solver = self._solve_conic(key, cs, P, q * scale, A_data, b, solver)
             iters += 1
             if sol is None:
