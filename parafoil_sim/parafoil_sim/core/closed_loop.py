@@ -118,7 +118,9 @@ def build_sim(scn: Scenario, truth: WindProfile) -> Simulator:
         seed=scn.seed))
 
 
-def run(scn: Scenario) -> dict:
+def run(scn: Scenario, observer=None) -> dict:
+    """Fly one scenario to touchdown. observer(t, nav, replanner), if given, is called at every
+    control step after guidance (diagnostics such as benchmarks/miss_budget.py)."""
     wall0 = time.perf_counter()
     truth = truth_wind(scn)
     wind = known_wind(scn, truth)
@@ -158,6 +160,8 @@ def run(scn: Scenario) -> dict:
             air = math.hypot(vel[0] - w[0], vel[1] - w[1]) if np.all(np.isfinite(vel)) else 7.0
             h_des = em.heading_command(pos[0], pos[1], pos[2], hdg, air, -vel[2], wind(0.0))
             cmd = ctrl.steer_heading(nav.t, pos[2], hdg, nav.yaw_rate_rps, h_des, mode=em.phase)
+        if observer is not None:
+            observer(nav.t, nav, replanner)
         if not (math.isfinite(cmd.left) and math.isfinite(cmd.right)):  # pragma: no cover - guarded
             raise AssertionError("NaN brake command")
         if sim.t >= next_rec:
