@@ -39,6 +39,12 @@ def wrap_pi(a):
     return (np.asarray(a) + np.pi) % (2.0 * np.pi) - np.pi
 
 
+def first_turn_rad(problem):
+    """Heading change, the shorter way round (+ left), onto the bearing to the target."""
+    to_target = math.atan2(problem.target_y_m - problem.y_m, problem.target_x_m - problem.x_m)
+    return float(wrap_pi(to_target - problem.heading_rad))
+
+
 @dataclass
 class ScpSettings:
     max_iterations: int = 35
@@ -272,9 +278,14 @@ class ScpGuidance:
         pdiag[:] = (2.0 * (cdiag + cdiag_next))[:, None]
         poff = np.repeat(-2.0 * c[1:], 2)
         P_vals = np.concatenate([pdiag.ravel(), poff])
-        out = dict(c=c, rho=rho, beta=beta, P_vals=P_vals, eps_max=eps_max, acc=None)
-        if cs.band >= 2:
-            out["acc"] = self._turn_accel_terms(problem, disc)
+        out = dict(c=c, rho=rho, beta=beta, P_vals=P_vals, eps_max=eps_max, acc=None,
+                   q_acc=0.0, offset_acc=0.0)
+        if cs.band >= 2:   # + 2 D^T G D (same-axis entries within two nodes: the band-2 pattern)
+            D, g, const = out["acc"] = self._turn_accel_terms(problem, disc)
+            H = 2.0 * D.T @ (g[:, None] * D)
+            out["P_vals"] = np.concatenate([P_vals, np.zeros(len(cs.P_rows) - len(P_vals))]) + H[cs.P_rows, cs.P_cols]
+            out["q_acc"] = 2.0 * D.T @ (g * const)
+            out["offset_acc"] = float(const @ (g * const))
         return out
 
     @staticmethod
@@ -389,8 +400,7 @@ class ScpGuidance:
         Warm: the previous plan re-anchored at the current heading."""
         n = problem.nodes
         if warm_start is None or len(warm_start.t) < 2:
-            to_target = math.atan2(problem.target_y_m - problem.y_m, problem.target_x_m - problem.x_m)
-            turn = float(wrap_pi(to_target - problem.heading_rad))
+            turn = first_turn_rad(problem)
             if turn_sign * turn < 0:
                 turn += math.copysign(2.0 * math.pi, turn_sign)
             psi = problem.heading_rad + turn
@@ -415,8 +425,7 @@ class ScpGuidance:
         plan = self._solve(problem, warm_start, max_iterations)
         if warm_start is not None or plan.terminal_miss_m <= self.settings.reach_m:
             return plan
-        to_target = math.atan2(problem.target_y_m - problem.y_m, problem.target_x_m - problem.x_m)
-        turn = float(wrap_pi(to_target - problem.heading_rad))
+        turn = first_turn_rad(problem)
         if abs(turn) <= 0.5 * math.pi:
             return plan
         other = self._solve(problem, None, max_iterations, turn_sign=-math.copysign(1.0, turn))
@@ -452,14 +461,10 @@ class ScpGuidance:
         # alpha1 = 100 its interior point needs 12 instead of 14 iterations (median, 457 captured
         # subproblems) for the same solutions; obj_val is scaled back below.
         scale = 1.0 / w.miss
-        P_vals = d["P_vals"]
-        if d["acc"] is not None:   # + 2 D^T G D (same-axis entries within two nodes: the band-2 pattern)
-            D, g, const = d["acc"]
-            H = 2.0 * D.T @ (g[:, None] * D)
-            P_vals = np.concatenate([P_vals, np.zeros(len(cs.P_rows) - len(P_vals))]) + H[cs.P_rows, cs.P_cols]
-            q[:2 * cs.M] += 2.0 * D.T @ (g * const)
-            offset += float(const @ (g * const))
-        P = cs.P(P_vals * scale)
+        if d["acc"] is not None:
+            q[:2 * cs.M] += d["q_acc"]
+            offset += d["offset_acc"]
+        P = cs.P(d["P_vals"] * scale)
         A_plan, b_plan = self._A_plan(cs, d, disc), self._b_plan(cs, problem, d, disc, u0, e_f)
         miss_const = (disc.x0 + disc.W.sum(0), d["beta"][0] * u0, disc.target)
         solver = None
@@ -468,6 +473,8 @@ class ScpGuidance:
         cost_prev = best_cost
         status, iter_times = "max_iterations", []
         air_psi = None
+        key = (problem.nodes, cs.band)
+        settled = lambda a, b: abs(a - b) <= st.rel_tol * abs(b) + st.abs_tol  # noqa: E731
         self._P_current = None   # a new plan: its P must be handed to the solver once
         for it in range(st.max_iterations if max_iterations is None else max(1, max_iterations)):
             if time.perf_counter() - t_start > st.time_budget_s:
@@ -484,7 +491,6 @@ class ScpGuidance:
             A_data = self._A_iteration(cs, A_plan, nhat)
             b = self._b_iteration(cs, b_plan, miss_const, defect, ubar)
             q[cs.i_eps] = alpha5 if phase == 2 else 0.0
-            key = (problem.nodes, cs.band)
             sol, solver = self._solve_conic(key, cs, P, q * scale, A_data, b, solver)
             iters += 1
             if sol is None:
@@ -500,7 +506,6 @@ class ScpGuidance:
             if cost <= best_cost or phase == 2:
                 best_cost, best_pos, best_miss, best_psi = cost, pos, miss, psi.copy()
             iter_times.append(time.perf_counter() - ti)
-            settled = lambda a, b: abs(a - b) <= st.rel_tol * abs(b) + st.abs_tol  # noqa: E731
             if phase == 1 and j_prev is not None and settled(j, j_prev):
                 phase, j_prev, cost_prev = 2, None, cost
                 continue
@@ -532,10 +537,8 @@ class ScpGuidance:
                     # only the entries that changed (the lower-bound rows of A, the defect and
                     # trust-region rows of b within a plan): 4x less update time, same solution bits
                     ai, bi = np.flatnonzero(A_data != held_A), np.flatnonzero(b != held_b)
-                    if self._P_current is s:
-                        s.update(q=q, A=(ai, A_data[ai]), b=(bi, b[bi]))
-                    else:
-                        s.update(P=P.data, q=q, A=(ai, A_data[ai]), b=(bi, b[bi]))
+                    new_P = {} if self._P_current is s else {"P": P.data}
+                    s.update(q=q, A=(ai, A_data[ai]), b=(bi, b[bi]), **new_P)
                 self._held[skey] = (A_data, b)
                 sol = s.solve()
             except Exception:  # noqa: BLE001 - solver errors become a status, never a crash
