@@ -61,10 +61,20 @@ def to_sec(stamp):
     return stamp.sec + stamp.nanosec * 1e-9
 
 
+def _msg_ns(t):
+    """builtin_interfaces Time or Duration -> integer ns (exact)."""
+    return t.sec * 1_000_000_000 + t.nanosec
+
+
+def _split_ns(ns):
+    """Integer ns -> (sec, nanosec) fields of a Time or Duration."""
+    return dict(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
 def to_stamp(t_s):
     from builtin_interfaces.msg import Time
     ns = to_ns(t_s)
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+    return Time(**_split_ns(ns))
 
 
 def yaw_quaternion(yaw):
@@ -168,7 +178,7 @@ def plan_msgs(plan, stamp_s=None):
         pt.transforms, pt.velocities = [tr], [tw]
         # integer ns offsets from the header stamp: the receiver adds them in ns (exact round trip)
         ns = to_ns(plan.t[k]) - to_ns(t0)
-        pt.time_from_start = Duration(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+        pt.time_from_start = Duration(**_split_ns(ns))
         traj.points.append(pt)
     return path, traj
 
@@ -178,9 +188,8 @@ def plan_from_trajectory(m):
     from .core import Plan
     if not m.points:
         return None
-    ns0 = m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
-    t = np.array([ns_to_s(ns0 + p.time_from_start.sec * 1_000_000_000 + p.time_from_start.nanosec)
-                  for p in m.points])
+    ns0 = _msg_ns(m.header.stamp)
+    t = np.array([ns_to_s(ns0 + _msg_ns(p.time_from_start)) for p in m.points])
     tr = [p.transforms[0] if p.transforms else None for p in m.points]
     if any(x is None for x in tr) or len(t) < 2 or np.any(np.diff(t) <= 0):
         return None

@@ -17,6 +17,11 @@ class ProblemError(ValueError):
     """Invalid guidance problem (bad or missing input)."""
 
 
+def _is_real(v):
+    """A finite int or float (a bool is not a number here)."""
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
 @dataclass(frozen=True)
 class Weights:
     """Cost weights, alpha1 >> alpha2 >> 1 (paper Sec. 2.2); the smoothness term has weight 1.
@@ -34,14 +39,13 @@ class Weights:
     turn_accel: float = 0.0        # per rad^2 s^-3 of integrated psi_ddot^2 (beyond the paper; 0: off)
 
     def __post_init__(self):
-        ok = lambda v: isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)  # noqa: E731
-        if not ok(self.miss) or self.miss <= 0:
+        if not _is_real(self.miss) or self.miss <= 0:
             raise ProblemError(f"weights.miss must be a positive number (got {self.miss!r})")
-        if not ok(self.heading) or self.heading < 0:
+        if not _is_real(self.heading) or self.heading < 0:
             raise ProblemError(f"weights.heading must be a number >= 0 (got {self.heading!r})")
-        if not ok(self.turn_accel) or self.turn_accel < 0:
+        if not _is_real(self.turn_accel) or self.turn_accel < 0:
             raise ProblemError(f"weights.turn_accel must be a number >= 0 (got {self.turn_accel!r})")
-        if self.eps_h is not None and (not ok(self.eps_h) or self.eps_h <= 0):
+        if self.eps_h is not None and (not _is_real(self.eps_h) or self.eps_h <= 0):
             raise ProblemError(f"weights.eps_h must be a positive number (got {self.eps_h!r})")
 
 
@@ -133,7 +137,7 @@ class GuidanceProblem:
             return num(obj[key], where + key)
 
         def num(v, name):
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            if not _is_real(v):
                 raise ProblemError(f"field '{name}' must be a finite number (got {v!r})")
             return float(v)
 
