@@ -23,6 +23,7 @@ def test_fixed_seed_landings_within_the_targets():
     0.6 m since the energy margin ignores the estimator's still-air gust RMS; 5-10 m before)."""
     from parafoil_sim.core.campaign import load_campaign, scenario
     runs = [run(scenario(load_campaign(), seed, "scp")) for seed in range(20)]
+    assert runs[0]["miss_m"] <= 15.0, runs[0]["miss_m"]      # the single-seed bound this test had
     assert np.median([r["miss_m"] for r in runs]) <= 15.0, [r["miss_m"] for r in runs]
     assert np.median([r["heading_error_deg"] for r in runs]) <= 10.0, [r["heading_error_deg"] for r in runs]
     assert not any(r["flags"] for r in runs)
