@@ -508,6 +508,13 @@ class ScpGuidance:
             iter_times.append(time.perf_counter() - ti)
             if phase == 1 and j_prev is not None and settled(j, j_prev):
                 phase, j_prev, cost_prev = 2, None, cost
+                # Phase 2 linearizes at the flight itself (|u| = v at the flown headings), not at
+                # the phase-1 solution, which the slack left inside the speed circle: linearized
+                # there, the model credits the push back out to |u| = v with extra distance the
+                # flight does not get, and the first phase-2 plans overshoot (flown cost 8.8 ->
+                # 1633 -> 7.9 -> 2.8 -> 0.52 on one case). 120 benchmark cases: median iterations
+                # 16 -> 12.5, 88 -> 93 % converged, same median cost.
+                ubar = disc.v[:, None] * disc.unit(psi)
                 continue
             # phase 2 converged: the flown (feasible) cost has settled, and the convex model has
             # settled too or already equals the flight. The model's cost alone settles first in
