@@ -2,7 +2,7 @@
 import math
 
 import numpy as np
-from parafoil_sim.core.closed_loop import Scenario, run
+from parafoil_sim.core.closed_loop import Scenario, known_wind, run, truth_wind
 
 
 def test_runner_survives_nan_navigation_sample():
@@ -32,3 +32,14 @@ def test_fixed_seed_landings_within_the_targets():
     for seed in (0, 1):
         res = run(scenario(calm, seed, "scp"))
         assert res["miss_m"] <= 2.0, (seed, res["miss_m"])
+
+
+def test_guidance_wind_override_and_observer_see_the_same_flight():
+    """guidance_wind = the wind the guidance knows anyway flies the identical flight; the observer
+    is handed the simulator (gust studies read its wind field)."""
+    scn = dict(seed=5, z_m=120.0, x_m=120.0, y_m=-30.0, turbulence="light")
+    gusts = []
+    base = run(Scenario(**scn), observer=lambda t, nav, rp, sim: gusts.append(sim.wind.gust_enu.copy()))
+    again = run(Scenario(**scn), guidance_wind=known_wind(Scenario(**scn), truth_wind(Scenario(**scn))))
+    assert again["touchdown_x_m"] == base["touchdown_x_m"] and again["touchdown_y_m"] == base["touchdown_y_m"]
+    assert len(gusts) > 100 and np.std(np.array(gusts)[:, 0]) > 0.05   # light turbulence seen by the observer

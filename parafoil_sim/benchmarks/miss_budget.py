@@ -24,7 +24,7 @@ def one(args):
     path, seed = args
     gates, out = list(GATES_M), {}
 
-    def observe(t, nav, replanner):
+    def observe(t, nav, replanner, sim):
         z = float(nav.position_m[2])
         while gates and z <= gates[0] and replanner is not None and replanner.plan is not None:
             p = replanner.plan

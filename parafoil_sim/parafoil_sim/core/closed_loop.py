@@ -118,9 +118,11 @@ def build_sim(scn: Scenario, truth: WindProfile) -> Simulator:
         seed=scn.seed))
 
 
-def run(scn: Scenario, observer=None) -> dict:
-    """Fly one scenario to touchdown. observer(t, nav, replanner), if given, is called at every
-    control step after guidance (diagnostics such as benchmarks/miss_budget.py)."""
+def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) -> dict:
+    """Fly one scenario to touchdown. observer(t, nav, replanner, sim), if given, is called at
+    every control step after guidance (diagnostics such as benchmarks/miss_budget.py).
+    guidance_wind replaces the wind the guidance knows (studies such as benchmarks/gust_preview.py);
+    the landing heading stays the one of the scenario's known wind."""
     wall0 = time.perf_counter()
     truth = truth_wind(scn)
     wind = known_wind(scn, truth)
@@ -132,6 +134,10 @@ def run(scn: Scenario, observer=None) -> dict:
         raise ValueError(f"guidance must be 'scp' or 'em' (got {scn.guidance!r})")
     psi_f = (replanner.target_heading(wind) if replanner else
              Replanner(ReplanSettings()).target_heading(wind))
+    if guidance_wind is not None:
+        wind = guidance_wind
+        if replanner is not None:
+            replanner.s.target_heading_rad = psi_f
     dt = 1.0 / scn.control_rate_hz
     nav = sim.nav()
     flags, rec, plans = set(), [], []
@@ -161,7 +167,7 @@ def run(scn: Scenario, observer=None) -> dict:
             h_des = em.heading_command(pos[0], pos[1], pos[2], hdg, air, -vel[2], wind(0.0))
             cmd = ctrl.steer_heading(nav.t, pos[2], hdg, nav.yaw_rate_rps, h_des, mode=em.phase)
         if observer is not None:
-            observer(nav.t, nav, replanner)
+            observer(nav.t, nav, replanner, sim)
         if not (math.isfinite(cmd.left) and math.isfinite(cmd.right)):  # pragma: no cover - guarded
             raise AssertionError("NaN brake command")
         if sim.t >= next_rec:

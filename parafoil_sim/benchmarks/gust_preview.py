@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""How much of the turbulent miss is the gusts' unpredictability: the SCP guidance given a preview
+of the gusts it will meet, against the same guidance as flown (no preview).
+
+The Dryden filters are driven by white noise indexed by time, and their parameters depend on
+the altitude and airspeed only, both nearly the same whatever the horizontal path. So the gust
+met at an altitude is nearly the same from one flight of a seed to the next. Pass 1 flies the
+scenario as usual and records the gust (the plant's `gust_enu`) against altitude. Pass k + 1
+plans with the known mean profile plus the gust recorded in pass k as a wind profile over
+altitude: a preview of the whole future gust field, from the horizontal gust only (the
+vertical gust is left to the measured sink rate, as in flight). The in-flight gust estimate is
+off on the preview passes, since its job is what the preview now does. The landing heading is
+the scenario's (into the mean ground wind).
+
+A second, causal reference replaces the in-flight gust estimate by the true current gust (the
+future still unknown): the gap between it and the flown miss is the estimator's share.
+
+The preview is a non-causal reference, not a guidance: the gap between its miss and the flown miss is what
+knowing the future gusts would be worth, and what no causal guidance can fully close.
+Usage: python parafoil_sim/benchmarks/gust_preview.py [--runs 100] [--passes 2] [--campaign FILE]
+Prints a table, last line JSON.
+"""
+import argparse
+import json
+from multiprocessing import Pool
+
+import numpy as np
+from parafoil_guidance.core import WindProfile
+from parafoil_sim.core.campaign import load_campaign, scenario
+from parafoil_sim.core.closed_loop import known_wind, run, truth_wind
+
+
+def preview_profile(scn, record):
+    """Known mean profile + recorded gust, on the recorded altitudes (ascending, distinct)."""
+    z, ge, gn = (np.array(c) for c in zip(*record))
+    order = np.argsort(z)
+    z, ge, gn = z[order], ge[order], gn[order]
+    keep = np.concatenate([[True], np.diff(z) > 1e-3])
+    z, ge, gn = z[keep], ge[keep], gn[keep]
+    mean = known_wind(scn, truth_wind(scn))
+    w = np.array([mean(h) for h in z])
+    top = max(float(mean.altitude_m[-1]), float(z[-1]) + 1.0)
+    zs = np.append(z, top)
+    return WindProfile(zs, np.append(w[:, 0] + ge, mean(top)[0]), np.append(w[:, 1] + gn, mean(top)[1]))
+
+
+def gust_recorder(record):
+    """Observer appending (truth altitude, gust east, gust north) at every control step."""
+    def observe(t, nav, replanner, sim):
+        record.append((float(sim.truth()["position_m"][2]), *map(float, sim.wind.gust_enu[:2])))
+    return observe
+
+
+def current_gust_run(scn):
+    """Causal reference: the estimator's gust state is replaced by the true current horizontal
+    gust at every control step (known now, predicted to decay as the estimator predicts)."""
+    def observe(t, nav, replanner, sim):
+        est = replanner.wind_estimator
+        if est.x is not None:
+            est.x[1:] = sim.wind.gust_enu[:2]
+
+    return run(scn, observer=observe)
+
+
+def one(args):
+    path, seed, passes = args
+    cfg = load_campaign(path)
+    res = current_gust_run(scenario(cfg, seed, "scp"))
+    out, wind = [(res["miss_m"], res["heading_error_deg"], sorted(res["flags"]))], None
+    for k in range(passes + 1):
+        scn = scenario(cfg, seed, "scp")
+        if k > 0:
+            scn.replan = {**scn.replan, "estimate_gust": False}
+        record = []
+        res = run(scn, observer=gust_recorder(record), guidance_wind=wind)
+        out.append((res["miss_m"], res["heading_error_deg"], sorted(res["flags"])))
+        wind = preview_profile(scn, record)
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=100)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--passes", type=int, default=2, help="preview passes after the flown pass")
+    ap.add_argument("--campaign", default=None, help="campaign YAML (default: the built-in default)")
+    ap.add_argument("--jobs", type=int, default=2)
+    a = ap.parse_args(argv)
+    with Pool(a.jobs) as pool:
+        res = pool.map(one, [(a.campaign, s, a.passes) for s in range(a.seed, a.seed + a.runs)])
+    out = {"runs": a.runs, "seed": a.seed}
+    print(f"{a.runs} runs (seeds {a.seed}-{a.seed + a.runs - 1}), campaign {a.campaign or 'default'}")
+    print("run | miss median / p95 / max | heading median | flagged runs")
+    for k in range(a.passes + 2):
+        miss = np.array([r[k][0] for r in res])
+        head = np.array([r[k][1] for r in res])
+        name = "current_gust_known" if k == 0 else "flown" if k == 1 else f"preview{k - 1}"
+        out[name] = {"median_miss_m": float(np.median(miss)), "p95_miss_m": float(np.percentile(miss, 95)),
+                     "max_miss_m": float(miss.max()), "median_heading_error_deg": float(np.median(head)),
+                     "flagged": int(sum(1 for r in res if r[k][2]))}
+        o = out[name]
+        print(f"{name:18s} | {o['median_miss_m']:5.1f} / {o['p95_miss_m']:5.1f} / {o['max_miss_m']:6.1f} m | "
+              f"{o['median_heading_error_deg']:4.1f} deg | {o['flagged']}")
+    print(json.dumps(out))
+
+
+if __name__ == "__main__":
+    main()
