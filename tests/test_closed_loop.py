@@ -16,8 +16,8 @@ def test_runner_survives_nan_navigation_sample():
 
 def test_fixed_seed_landings_within_the_targets():
     """Regression guard on fixed seeds of the default campaign (statistics: README campaign table).
-    Light turbulence, seeds 0-19: median miss within the p95 target (15 m; measured 7.4 m) and
-    median heading error within the 10 deg target (measured 5.4 deg), no flags. One seed cannot
+    Light turbulence, seeds 0-19: median miss within the p95 target (15 m; measured 6.6 m) and
+    median heading error within the 10 deg target (measured 5.0 deg), no flags. One seed cannot
     carry a median: seed 0, the one flight asserted here before, now lands 2.6 m / 12.3 deg after
     changes that are neutral over 100-600 seeds. Calm air, no navigation noise: within 2 m (measured 0.7 and
     0.6 m since the energy margin ignores the estimator's still-air gust RMS; 5-10 m before)."""
