@@ -121,8 +121,8 @@ class GuidanceProblem:
         """Phase-1 eps_h. Larger settles the convex model's cost in fewer iterations (the
         lower-bound half-plane and the ||u|| <= v + eps_h disc bound each step to about
         2 sqrt(v eps_h)), but the flown trajectory (|u| = v) then converges only linearly to it;
-        phase 2 removes the slack. 0.02 v: on the 120 benchmark cases 88 % converge within 35
-        iterations (83 % at 0.05 v, 95 % at 0.01 v with 2 more iterations in the median)."""
+        phase 2 removes the slack. 0.02 v: on the 120 benchmark cases 93 % converge within 35
+        iterations, median 12.5 (84 % at 0.05 v; 98 % at 0.01 v, median 14)."""
         return self.eps_h_mps if self.eps_h_mps is not None else 0.02 * self.airspeed_mps
 
     @classmethod
