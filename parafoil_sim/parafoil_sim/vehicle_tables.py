@@ -27,7 +27,7 @@ def main(argv=None):
     import matplotlib.pyplot as plt
 
     ap = argparse.ArgumentParser(prog="vehicle_tables", description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default=".")
+    ap.add_argument("--out", default="runs/vehicles", help="directory for the PNGs (default runs/vehicles)")
     ap.add_argument("--vehicles", nargs="+", default=["snowflake", "heavy"])
     args = ap.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
