@@ -25,3 +25,4 @@ forecast_bias_mps: 0.0
 forecast_random_mps: 0.0
 replan: {}                         # ReplanSettings overrides (parafoil_guidance/core/replanner.py)
 gains: {}                          # ControllerGains overrides (parafoil_control/core/tracking.py)
+wind_estimator: {}                 # WindEstimatorSettings overrides (parafoil_guidance/core/wind_estimator.py)

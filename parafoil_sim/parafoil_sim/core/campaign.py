@@ -6,10 +6,14 @@ A dispersion is [low, high] (uniform) or a single number (fixed). The default fi
 parafoil_sim/config/campaign_default.yaml; its comments say where each range comes from.
 """
 import copy
+import dataclasses
 import math
 
 import numpy as np
 import yaml
+from parafoil_control.core import ControllerGains
+from parafoil_guidance.core import ReplanSettings
+from parafoil_guidance.core.wind_estimator import WindEstimatorSettings
 
 from .closed_loop import Scenario
 
@@ -33,6 +37,7 @@ DEFAULT_CAMPAIGN = {
     "forecast_random_mps": 0.0,
     "replan": {},
     "gains": {},
+    "wind_estimator": {},
 }
 
 _RANGES = ("mass_factor", "release_altitude_m", "release_distance_m", "release_bearing_from_upwind_deg",
@@ -73,9 +78,14 @@ def load_campaign(path=None, overrides=None):
         raise CampaignError("release_altitude_m must be above 20 m")
     if cfg["turbulence"] not in ("none", "light", "moderate", "severe"):
         raise CampaignError(f"turbulence must be none|light|moderate|severe (got {cfg['turbulence']!r})")
-    for k in ("replan", "gains"):
+    for k, settings in (("replan", ReplanSettings), ("gains", ControllerGains),
+                        ("wind_estimator", WindEstimatorSettings)):
         if not isinstance(cfg[k], dict):
             raise CampaignError(f"{k} must be a mapping")
+        known = {f.name for f in dataclasses.fields(settings)}
+        if set(cfg[k]) - known:
+            raise CampaignError(f"{k}: unknown {settings.__name__} fields {sorted(set(cfg[k]) - known)} "
+                                f"(known: {sorted(known)})")
     return cfg
 
 
@@ -101,6 +111,7 @@ def scenario(cfg, seed, guidance):
         nav_velocity_std_mps=u("nav_velocity_std_mps"), nav_heading_std_rad=math.radians(u("nav_heading_std_deg")),
         nav_latency_s=u("nav_latency_s"), forecast_bias_mps=(b * math.cos(bias_dir), b * math.sin(bias_dir)),
         forecast_random_mps=u("forecast_random_mps"), replan=dict(cfg["replan"]), gains=dict(cfg["gains"]),
+        wind_estimator=dict(cfg["wind_estimator"]),
     )
 
 

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from parafoil_control.core import ControllerGains, TrackingController
 from parafoil_guidance.core import Replanner, ReplanSettings, WindProfile
+from parafoil_guidance.core.wind_estimator import WindEstimatorSettings
 
 from .baseline import EmSettings, EnergyManagementGuidance
 from .environment.wind import TurbulenceSettings, power_law_profile
@@ -45,8 +46,9 @@ class Scenario:
     inject_nan_at_s: float | None = None    # test hook: one NaN navigation sample at this time
     record_every_s: float = 1.0
     max_time_s: float = 1500.0
-    replan: dict = field(default_factory=dict)
-    gains: dict = field(default_factory=dict)
+    replan: dict = field(default_factory=dict)            # ReplanSettings overrides
+    gains: dict = field(default_factory=dict)             # ControllerGains overrides
+    wind_estimator: dict = field(default_factory=dict)    # WindEstimatorSettings overrides
 
 
 # sim_node parameter name -> Scenario field (parafoil_sim/config/sim.yaml uses the left names)
@@ -128,7 +130,8 @@ def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) 
     wind = known_wind(scn, truth)
     sim = build_sim(scn, truth)
     ctrl = TrackingController(ControllerGains(**scn.gains))
-    replanner = Replanner(ReplanSettings(**scn.replan)) if scn.guidance == "scp" else None
+    replanner = (Replanner(ReplanSettings(**scn.replan), wind_settings=WindEstimatorSettings(**scn.wind_estimator))
+                 if scn.guidance == "scp" else None)
     em = EnergyManagementGuidance(EmSettings()) if scn.guidance == "em" else None
     if replanner is None and em is None:
         raise ValueError(f"guidance must be 'scp' or 'em' (got {scn.guidance!r})")
