@@ -168,6 +168,10 @@ def test_unreachable_cold_plan_keeps_the_better_turn_direction():
     assert plan.cost == min(left.cost, right.cost)
     assert plan.terminal_miss_m < 30.0 < 50.0 < right.terminal_miss_m
     assert plan.iterations == left.iterations + right.iterations
+    # the two solves share the iteration cap: the retry gets what the first solve left
+    capped = ScpGuidance().solve(problem, max_iterations=left.iterations + 3)
+    assert capped.iterations <= left.iterations + 3 and len(capped.iteration_times_s) == capped.iterations
+    assert ScpGuidance().solve(problem, max_iterations=right.iterations).iterations <= right.iterations
 
 
 def test_invalid_weights_are_a_clear_error():

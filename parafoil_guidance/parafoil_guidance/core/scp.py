@@ -421,23 +421,28 @@ class ScpGuidance:
         A cold plan that cannot reach the target after a first turn of more than 90 deg is
         solved again turning the other way, and the cheaper plan is kept: the two directions are
         different local optima (on 40 optimality cases one plan missed by 52 m turning right
-        where turning left misses by 29 m). Its diagnostics cover both solves."""
-        plan = self._solve(problem, warm_start, max_iterations)
-        if warm_start is not None or plan.terminal_miss_m <= self.settings.reach_m:
+        where turning left misses by 29 m). Its diagnostics cover both solves, and the two
+        share the iteration cap and the time budget."""
+        st = self.settings
+        cap = st.max_iterations if max_iterations is None else max(1, max_iterations)
+        plan = self._solve(problem, warm_start, cap)
+        if warm_start is not None or plan.terminal_miss_m <= st.reach_m:
             return plan
         turn = first_turn_rad(problem)
-        if abs(turn) <= 0.5 * math.pi:
+        left, time_left = cap - plan.iterations, st.time_budget_s - plan.solve_time_s
+        if abs(turn) <= 0.5 * math.pi or left < 1 or time_left <= 0.0:
             return plan
-        other = self._solve(problem, None, max_iterations, turn_sign=-math.copysign(1.0, turn))
+        other = self._solve(problem, None, left, turn_sign=-math.copysign(1.0, turn), time_budget_s=time_left)
         best = other if other.cost < plan.cost else plan
         best.iterations = plan.iterations + other.iterations
         best.solve_time_s = plan.solve_time_s + other.solve_time_s
         best.iteration_times_s = list(plan.iteration_times_s) + list(other.iteration_times_s)
         return best
 
-    def _solve(self, problem, warm_start, max_iterations, turn_sign=0.0):
+    def _solve(self, problem, warm_start, max_iterations, turn_sign=0.0, time_budget_s=None):
         t_start = time.perf_counter()
         st = self.settings
+        budget_s = st.time_budget_s if time_budget_s is None else time_budget_s
         disc = _Discretization(problem)
         cs = self._structure(problem.nodes, 2 if problem.weights.turn_accel > 0 else 1)
         d = self._plan_data(problem, disc, cs)
@@ -477,7 +482,7 @@ class ScpGuidance:
         settled = lambda a, b: abs(a - b) <= st.rel_tol * abs(b) + st.abs_tol  # noqa: E731
         self._P_current = None   # a new plan: its P must be handed to the solver once
         for it in range(st.max_iterations if max_iterations is None else max(1, max_iterations)):
-            if time.perf_counter() - t_start > st.time_budget_s:
+            if time.perf_counter() - t_start > budget_s:
                 status = "time_budget"
                 break
             ti = time.perf_counter()
