@@ -113,7 +113,13 @@ def report(bag, out_dir=None):
     summary, *rest = analyse(dec)
     out_dir = out_dir or os.path.dirname(os.path.abspath(os.path.normpath(bag)))
     os.makedirs(out_dir, exist_ok=True)
-    plot(os.path.join(out_dir, "report.png"), summary, *rest, title=os.path.basename(os.path.normpath(bag)))
+    # title: the run id (runs/<run id>/bag -> <run id>) and the headline figures
+    name = os.path.basename(os.path.normpath(os.path.abspath(bag)))
+    if name == "bag":
+        name = os.path.basename(os.path.dirname(os.path.normpath(os.path.abspath(bag))))
+    title = (f"{name}: miss {summary['miss_m']:.1f} m, heading error "
+             f"{summary.get('heading_error_deg', float('nan')):.1f} deg, flight {summary['flight_time_s']:.1f} s")
+    plot(os.path.join(out_dir, "report.png"), summary, *rest, title=title)
     return summary, out_dir
 
 
