@@ -62,6 +62,34 @@ def current_gust_run(scn):
     return run(scn, observer=observe)
 
 
+def unpredictable_displacement(seeds=1000, last_s=8.0, start_m=100.0, sink_mps=3.1, airspeed_mps=7.3,
+                               tau_s=25.0, level="light"):
+    """Std (m) of the touchdown displacement, along / across the mean wind, caused by the gust
+    innovation over the last `last_s` seconds: integral of g(t) - g(t0) exp(-(t - t0) / tau_s),
+    the part of the gust a guidance that knows the present gust (and predicts the estimator's
+    decay) cannot know. The plant's own two-band Dryden field, descending at the sink rate."""
+    from parafoil_sim.core.environment.wind import TurbulenceSettings, WindField, power_law_profile
+    steady = power_law_profile(2.0, 0.0)
+    dt = 0.05
+    out = []
+    for seed in range(seeds):
+        wf = WindField(steady, TurbulenceSettings(level=level), seed=seed)
+        h, t0_h = start_m, sink_mps * last_s
+        while h > t0_h:
+            wf.step(dt, h, airspeed_mps)
+            h -= sink_mps * dt
+        g0, d, t = wf.gust_enu[:2].copy(), np.zeros(2), 0.0
+        while h > 0.0:
+            wf.step(dt, h, airspeed_mps)
+            t += dt
+            d += (wf.gust_enu[:2] - g0 * np.exp(-t / tau_s)) * dt
+            h -= sink_mps * dt
+        out.append(d)
+    d = np.array(out)
+    # the wind blows from east (ENU angle 0 = from the east): along = -east, across = north
+    return float(np.std(d[:, 0])), float(np.std(d[:, 1])), float(np.median(np.hypot(d[:, 0], d[:, 1])))
+
+
 def one(args):
     path, seed, passes = args
     cfg = load_campaign(path)
@@ -101,6 +129,11 @@ def main(argv=None):
         o = out[name]
         print(f"{name:18s} | {o['median_miss_m']:5.1f} / {o['p95_miss_m']:5.1f} / {o['max_miss_m']:6.1f} m | "
               f"{o['median_heading_error_deg']:4.1f} deg | {o['flagged']}")
+    for last_s in (4.0, 8.0, 12.0):
+        along, across, med = unpredictable_displacement(last_s=last_s)
+        out[f"innovation_last_{int(last_s)}s"] = {"along_std_m": along, "across_std_m": across, "median_m": med}
+        print(f"gust innovation over the last {last_s:.0f} s (1000 draws, the plant's Dryden field): "
+              f"std along {along:.1f} m, across {across:.1f} m, median |displacement| {med:.1f} m")
     print(json.dumps(out))
 
 
