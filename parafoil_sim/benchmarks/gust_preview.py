@@ -18,16 +18,19 @@ future still unknown): the gap between it and the flown miss is the estimator's 
 The preview is a non-causal reference, not a guidance: the gap between its miss and the flown miss is what
 knowing the future gusts would be worth, and what no causal guidance can fully close.
 Usage: python parafoil_sim/benchmarks/gust_preview.py [--runs 100] [--passes 2] [--campaign FILE]
-Prints a table, last line JSON.
+[--out DIR]. Prints a table, writes DIR/dispersion_cdf.png (landings and miss CDFs of the
+flown, current-gust and first preview runs), last line JSON.
 """
 import argparse
 import json
+import os
 from multiprocessing import Pool
 
 import numpy as np
 from parafoil_guidance.core import WindProfile
 from parafoil_sim.core.campaign import load_campaign, scenario
 from parafoil_sim.core.closed_loop import known_wind, run, truth_wind
+from parafoil_sim.core.plots import campaign_plots
 
 
 def preview_profile(scn, record):
@@ -90,18 +93,23 @@ def unpredictable_displacement(seeds=1000, last_s=8.0, start_m=100.0, sink_mps=3
     return float(np.std(d[:, 0])), float(np.std(d[:, 1])), float(np.median(np.hypot(d[:, 0], d[:, 1])))
 
 
+def _row(res):
+    """What the tables and plots need of a run (no trajectory: keeps the pool's results small)."""
+    return {k: res[k] for k in ("miss_m", "heading_error_deg", "flags", "touchdown_x_m", "touchdown_y_m")}
+
+
 def one(args):
     path, seed, passes = args
     cfg = load_campaign(path)
     res = current_gust_run(scenario(cfg, seed, "scp"))
-    out, wind = [(res["miss_m"], res["heading_error_deg"], sorted(res["flags"]))], None
+    out, wind = [_row(res)], None
     for k in range(passes + 1):
         scn = scenario(cfg, seed, "scp")
         if k > 0:
             scn.replan = {**scn.replan, "estimate_gust": False}
         record = []
         res = run(scn, observer=gust_recorder(record), guidance_wind=wind)
-        out.append((res["miss_m"], res["heading_error_deg"], sorted(res["flags"])))
+        out.append(_row(res))
         wind = preview_profile(scn, record)
     return out
 
@@ -113,22 +121,31 @@ def main(argv=None):
     ap.add_argument("--passes", type=int, default=2, help="preview passes after the flown pass")
     ap.add_argument("--campaign", default=None, help="campaign YAML (default: the built-in default)")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--out", default="runs/gust_preview", help="directory for dispersion_cdf.png")
     a = ap.parse_args(argv)
+    if a.passes < 1:
+        ap.error("--passes must be >= 1")
     with Pool(a.jobs) as pool:
         res = pool.map(one, [(a.campaign, s, a.passes) for s in range(a.seed, a.seed + a.runs)])
     out = {"runs": a.runs, "seed": a.seed}
     print(f"{a.runs} runs (seeds {a.seed}-{a.seed + a.runs - 1}), campaign {a.campaign or 'default'}")
     print("run | miss median / p95 / max | heading median | flagged runs")
+    by_run = {}
     for k in range(a.passes + 2):
-        miss = np.array([r[k][0] for r in res])
-        head = np.array([r[k][1] for r in res])
+        miss = np.array([r[k]["miss_m"] for r in res])
+        head = np.array([r[k]["heading_error_deg"] for r in res])
         name = "current_gust_known" if k == 0 else "flown" if k == 1 else f"preview{k - 1}"
+        by_run[name] = [r[k] for r in res]
         out[name] = {"median_miss_m": float(np.median(miss)), "p95_miss_m": float(np.percentile(miss, 95)),
                      "max_miss_m": float(miss.max()), "median_heading_error_deg": float(np.median(head)),
-                     "flagged": int(sum(1 for r in res if r[k][2]))}
+                     "flagged": int(sum(1 for r in res if r[k]["flags"]))}
         o = out[name]
         print(f"{name:18s} | {o['median_miss_m']:5.1f} / {o['p95_miss_m']:5.1f} / {o['max_miss_m']:6.1f} m | "
               f"{o['median_heading_error_deg']:4.1f} deg | {o['flagged']}")
+    os.makedirs(a.out, exist_ok=True)
+    campaign_plots({"flown": by_run["flown"], "current gust known": by_run["current_gust_known"],
+                    "gust preview": by_run["preview1"]}, a.out, trajectories=False)
+    print(f"plot: {os.path.join(a.out, 'dispersion_cdf.png')}")
     for last_s in (4.0, 8.0, 12.0):
         along, across, med = unpredictable_displacement(last_s=last_s)
         out[f"innovation_last_{int(last_s)}s"] = {"along_std_m": along, "across_std_m": across, "median_m": med}

@@ -37,11 +37,13 @@ def flight_plots(result, path_png, title=""):
     plt.close(fig)
 
 
-def campaign_plots(results_by_guidance, out_dir):
-    """Landing dispersion with CEP circles, miss CDFs, a few trajectories."""
+def campaign_plots(results_by_guidance, out_dir, trajectories=True):
+    """Landing dispersion with CEP circles, miss CDFs, a few trajectories (trajectories.png).
+    results_by_guidance: label -> runs (touchdown_x_m, touchdown_y_m, miss_m, trajectory)."""
     colors = {"scp": "tab:blue", "em": "tab:orange"}
     fig, ax = plt.subplots(1, 2, figsize=(12, 5.5))
-    for g, runs in results_by_guidance.items():
+    for i, (g, runs) in enumerate(results_by_guidance.items()):
+        colors.setdefault(g, f"C{i + 2}")
         xy = np.array([[r["touchdown_x_m"], r["touchdown_y_m"]] for r in runs])
         miss = np.array([r["miss_m"] for r in runs])
         ax[0].scatter(xy[:, 0], xy[:, 1], s=6, alpha=0.5, color=colors.get(g), label=f"{g} ({len(runs)} runs)")
@@ -65,6 +67,8 @@ def campaign_plots(results_by_guidance, out_dir):
     fig.tight_layout()
     fig.savefig(f"{out_dir}/dispersion_cdf.png", dpi=90)
     plt.close(fig)
+    if not trajectories:
+        return
     fig, ax = plt.subplots(figsize=(7, 7))
     for g, runs in results_by_guidance.items():
         for r in runs[:5]:
