@@ -43,8 +43,8 @@ def preview_profile(scn, record):
     mean = known_wind(scn, truth_wind(scn))
     w = np.array([mean(h) for h in z])
     top = max(float(mean.altitude_m[-1]), float(z[-1]) + 1.0)
-    zs = np.append(z, top)
-    return WindProfile(zs, np.append(w[:, 0] + ge, mean(top)[0]), np.append(w[:, 1] + gn, mean(top)[1]))
+    w_top = mean(top)
+    return WindProfile(np.append(z, top), np.append(w[:, 0] + ge, w_top[0]), np.append(w[:, 1] + gn, w_top[1]))
 
 
 def gust_recorder(record):
@@ -66,12 +66,15 @@ def current_gust_run(scn):
 
 
 def unpredictable_displacement(seeds=1000, last_s=8.0, start_m=100.0, sink_mps=3.1, airspeed_mps=7.3,
-                               tau_s=25.0, level="light"):
-    """Std (m) of the touchdown displacement, along / across the mean wind, caused by the gust
-    innovation over the last `last_s` seconds: integral of g(t) - g(t0) exp(-(t - t0) / tau_s),
-    the part of the gust a guidance that knows the present gust (and predicts the estimator's
-    decay) cannot know. The plant's own two-band Dryden field, descending at the sink rate."""
+                               tau_s=None, level="light"):
+    """(std along, std across the mean wind, median magnitude), m: the touchdown displacement the
+    gust innovation over the last `last_s` seconds causes, integral of g(t) - g(t0) exp(-(t - t0)
+    / tau_s): the part of the gust a guidance that knows the present gust (and predicts the
+    estimator's decay; tau_s None = the estimator's gust_tau_s) cannot know. The plant's own
+    two-band Dryden field, descending at the sink rate."""
+    from parafoil_guidance.core.wind_estimator import WindEstimatorSettings
     from parafoil_sim.core.environment.wind import TurbulenceSettings, WindField, power_law_profile
+    tau_s = WindEstimatorSettings().gust_tau_s if tau_s is None else tau_s
     steady = power_law_profile(2.0, 0.0)
     dt = 0.05
     out = []
@@ -110,7 +113,8 @@ def one(args):
         record = []
         res = run(scn, observer=gust_recorder(record), guidance_wind=wind)
         out.append(_row(res))
-        wind = preview_profile(scn, record)
+        if k < passes:   # the next pass plans with the gusts this one met
+            wind = preview_profile(scn, record)
     return out
 
 

@@ -114,9 +114,10 @@ def report(bag, out_dir=None):
     out_dir = out_dir or os.path.dirname(os.path.abspath(os.path.normpath(bag)))
     os.makedirs(out_dir, exist_ok=True)
     # title: the run id (runs/<run id>/bag -> <run id>) and the headline figures
-    name = os.path.basename(os.path.normpath(os.path.abspath(bag)))
+    path = os.path.abspath(bag)   # normalised, no trailing separator
+    name = os.path.basename(path)
     if name == "bag":
-        name = os.path.basename(os.path.dirname(os.path.normpath(os.path.abspath(bag))))
+        name = os.path.basename(os.path.dirname(path))
     title = (f"{name}: miss {summary['miss_m']:.1f} m, heading error "
              f"{summary.get('heading_error_deg', float('nan')):.1f} deg, flight {summary['flight_time_s']:.1f} s")
     plot(os.path.join(out_dir, "report.png"), summary, *rest, title=title)

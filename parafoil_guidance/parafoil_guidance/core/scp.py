@@ -424,7 +424,7 @@ class ScpGuidance:
         where turning left misses by 29 m). Its diagnostics cover both solves, and the two
         share the iteration cap and the time budget."""
         st = self.settings
-        cap = st.max_iterations if max_iterations is None else max(1, max_iterations)
+        cap = self._iteration_cap(max_iterations)
         plan = self._solve(problem, warm_start, cap)
         if warm_start is not None or plan.terminal_miss_m <= st.reach_m:
             return plan
@@ -438,6 +438,10 @@ class ScpGuidance:
         best.solve_time_s = plan.solve_time_s + other.solve_time_s
         best.iteration_times_s = list(plan.iteration_times_s) + list(other.iteration_times_s)
         return best
+
+    def _iteration_cap(self, max_iterations):
+        """SCP iterations allowed: the settings' cap unless overridden (at least 1)."""
+        return self.settings.max_iterations if max_iterations is None else max(1, max_iterations)
 
     def _solve(self, problem, warm_start, max_iterations, turn_sign=0.0, time_budget_s=None):
         t_start = time.perf_counter()
@@ -481,7 +485,7 @@ class ScpGuidance:
         key = (problem.nodes, cs.band)
         settled = lambda a, b: abs(a - b) <= st.rel_tol * abs(b) + st.abs_tol  # noqa: E731
         self._P_current = None   # a new plan: its P must be handed to the solver once
-        for it in range(st.max_iterations if max_iterations is None else max(1, max_iterations)):
+        for it in range(self._iteration_cap(max_iterations)):
             if time.perf_counter() - t_start > budget_s:
                 status = "time_budget"
                 break
