@@ -3,7 +3,7 @@
 SHELL := /bin/bash
 PY ?= python3
 VENV := .venv
-PKGS := parafoil_guidance parafoil_control parafoil_sim
+PKGS := parafoil_common parafoil_guidance parafoil_control parafoil_sim parafoil_bringup
 PKG_META := $(foreach p,$(PKGS),$(p)/package.xml $(p)/setup.py $(p)/setup.cfg $(wildcard $(p)/config/*)) $(shell find $(PKGS) -name "*.py" -not -path "*/test/*")
 DEPS_STAMP := $(VENV)/.deps-$(shell cat requirements.in requirements.lock | sha1sum | cut -c1-12)
 BUILD_STAMP := ros2_ws/install/.build-stamp
@@ -24,7 +24,7 @@ $(BUILD_STAMP): $(DEPS_STAMP) $(PKG_META)
 
 # The main job: a full simulated landing (see README).
 land: setup
-	source env.sh && ros2 run parafoil_sim land
+	source env.sh && ros2 run parafoil_bringup land
 
 # The whole suite: lint + ROS-free unit tests + in-process node/integration tests.
 test: setup
@@ -34,7 +34,7 @@ bench: setup
 	source env.sh && python parafoil_guidance/benchmarks/bench_scp.py && python parafoil_sim/benchmarks/bench_plant.py
 
 campaign: setup
-	source env.sh && ros2 run parafoil_sim montecarlo --runs 600 --guidance both --jobs 2 --out runs/campaign
+	source env.sh && ros2 run parafoil_bringup montecarlo --runs 600 --guidance both --jobs 2 --out runs/campaign
 
 lock:
 	$(VENV)/bin/python -m pip freeze --all > requirements.lock.new && echo "review requirements.lock.new"

@@ -7,14 +7,15 @@
   <maintainer email="dev@parafoil-scp.invalid">parafoil-scp developers</maintainer>
   <license>Apache-2.0</license>
 
-  <depend>rclpy</depend>
-  <depend>nav_msgs</depend>
+  <depend>parafoil_common</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>rclpy</depend>
+  <depend>sensor_msgs</depend>
   <depend>trajectory_msgs</depend>
-  <depend>std_msgs</depend>
-  <depend>parafoil_guidance</depend>
-  <exec_depend>python3-numpy</exec_depend>
 
+  <test_depend>python3-numpy</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

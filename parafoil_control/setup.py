@@ -1,3 +1,4 @@
+import xml.etree.ElementTree as ET
 from glob import glob
 
 from setuptools import find_packages, setup
@@ -16,7 +17,7 @@ setup(
     package_data={"": ["*.yaml"]},
     install_requires=["setuptools"],
     zip_safe=True,
-    description="Lateral and longitudinal trajectory-tracking controllers: ROS-free core and node.",
+    description=ET.parse("package.xml").getroot().findtext("description"),  # one source: the manifest
     license="Apache-2.0",
     tests_require=["pytest"],
     entry_points={

@@ -3,21 +3,24 @@
 <package format="3">
   <name>parafoil_guidance</name>
   <version>0.1.0</version>
-  <description>Successive-convexification (SCP) parafoil guidance: ROS-free core and replanning node.</description>
+  <description>Parafoil guidance: successive-convexification (SCP) replanning and the energy-management (EM) baseline; ROS-free cores and nodes.</description>
   <maintainer email="dev@parafoil-scp.invalid">parafoil-scp developers</maintainer>
   <license>Apache-2.0</license>
 
-  <depend>rclpy</depend>
-  <depend>nav_msgs</depend>
-  <depend>geometry_msgs</depend>
-  <depend>trajectory_msgs</depend>
+  <depend>parafoil_common</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>rclpy</depend>
   <depend>std_msgs</depend>
-  <depend>builtin_interfaces</depend>
+  <depend>trajectory_msgs</depend>
+  <exec_depend>python3-clarabel</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
-  <exec_depend>python3-clarabel</exec_depend>
 
+  <test_depend>python3-casadi</test_depend>
+  <test_depend>python3-cvxpy</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

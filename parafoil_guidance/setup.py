@@ -1,3 +1,4 @@
+import xml.etree.ElementTree as ET
 from glob import glob
 
 from setuptools import find_packages, setup
@@ -16,13 +17,14 @@ setup(
     package_data={"": ["*.yaml"]},
     install_requires=["setuptools"],
     zip_safe=True,
-    description="Successive-convexification (SCP) parafoil guidance: ROS-free core and replanning node.",
+    description=ET.parse("package.xml").getroot().findtext("description"),  # one source: the manifest
     license="Apache-2.0",
     tests_require=["pytest"],
     entry_points={
         "console_scripts": [
             "plan = parafoil_guidance.plan_cli:main",
             "guidance_node = parafoil_guidance.node:main",
+            "em_node = parafoil_guidance.node:main_em",
         ],
     },
 )

@@ -1,3 +1,4 @@
+import xml.etree.ElementTree as ET
 from glob import glob
 
 from setuptools import find_packages, setup
@@ -16,18 +17,13 @@ setup(
     package_data={"": ["*.yaml"]},
     install_requires=["setuptools"],
     zip_safe=True,
-    description="6-DOF parafoil truth plant, ISA, Dryden wind, closed loop, Monte-Carlo, MCAP recording.",
+    description=ET.parse("package.xml").getroot().findtext("description"),  # one source: the manifest
     license="Apache-2.0",
     tests_require=["pytest"],
     entry_points={
         "console_scripts": [
             "sim_node = parafoil_sim.node:main",
-            "recorder = parafoil_sim.recorder:main",
-            "replay = parafoil_sim.replay:main",
-            "report = parafoil_sim.report:main",
-            "montecarlo = parafoil_sim.montecarlo:main",
             "vehicle_tables = parafoil_sim.vehicle_tables:main",
-            "land = parafoil_sim.land:main",
         ],
     },
 )

@@ -2,7 +2,7 @@
 import math
 
 import numpy as np
-from parafoil_sim.core.closed_loop import Scenario, known_wind, run, truth_wind
+from parafoil_bringup.core.closed_loop import Scenario, known_wind, run, truth_wind
 
 
 def test_runner_survives_nan_navigation_sample():
@@ -21,7 +21,7 @@ def test_fixed_seed_landings_within_the_targets():
     carry a median: seed 0, the one flight asserted here before, now lands 2.6 m / 12.3 deg after
     changes that are neutral over 100-600 seeds. Calm air, no navigation noise: within 2 m (measured 0.7 and
     0.6 m since the energy margin ignores the estimator's still-air gust RMS; 5-10 m before)."""
-    from parafoil_sim.core.campaign import load_campaign, scenario
+    from parafoil_bringup.core.campaign import load_campaign, scenario
     runs = [run(scenario(load_campaign(), seed, "scp")) for seed in range(20)]
     assert runs[0]["miss_m"] <= 15.0, runs[0]["miss_m"]      # the single-seed bound this test had
     assert np.median([r["miss_m"] for r in runs]) <= 15.0, [r["miss_m"] for r in runs]

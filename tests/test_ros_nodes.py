@@ -40,8 +40,8 @@ def _read_all(bag):
 
 def test_landing_through_ros_matches_ros_free_runner_and_records(ros_context, tmp_path):
     import yaml
-    from parafoil_sim.compose import fly
-    from parafoil_sim.core.closed_loop import run, scenario_from_sim_yaml
+    from parafoil_bringup.compose import fly
+    from parafoil_bringup.core.closed_loop import run, scenario_from_sim_yaml
     bag = tmp_path / "bag"
     params = yaml.safe_load(open(SIM_YAML))["parafoil_sim"]["ros__parameters"]   # the `make land` mission
     params = {k: v for k, v in params.items() if k not in ("exit_on_touchdown", "lockstep_timeout_s")}
@@ -66,14 +66,14 @@ def test_landing_through_ros_matches_ros_free_runner_and_records(ros_context, tm
         assert topics.get(t, 0) >= 1, t
     assert topics["/parafoil/odom"] == topics["/parafoil/brake_cmd"]
     # report from the bag alone agrees with the sim's own touchdown result
-    from parafoil_sim.report import report
+    from parafoil_bringup.report import report
     summary, out = report(str(bag), str(tmp_path / "report"))
     assert summary["miss_m"] == pytest.approx(res["miss_m"], abs=1e-3)
     assert os.path.getsize(os.path.join(out, "report.png")) > 10000
 
 
 def test_guidance_stopped_mid_flight_controller_flies_last_plan_then_homes(ros_context):
-    from parafoil_sim.compose import fly
+    from parafoil_bringup.compose import fly
     modes = []
 
     def kill_guidance(nodes, ex):
@@ -153,13 +153,13 @@ def test_node_defaults_equal_their_param_file(ros_context, module, cls, param_fi
 def test_recorder_killed_mid_run_leaves_a_complete_bag(ros_context, tmp_path):
     import rclpy
     from nav_msgs.msg import Odometry
-    from parafoil_guidance.ros_interface import odometry_msg
+    from parafoil_common.ros_interface import odometry_msg
     bag = tmp_path / "bag"
     env = dict(os.environ, ROS_DOMAIN_ID=str(ros_context.get_domain_id()))
-    p = subprocess.Popen([sys.executable, ROS2, "run", "parafoil_sim", "recorder", "--ros-args", "-p",
+    p = subprocess.Popen([sys.executable, ROS2, "run", "parafoil_bringup", "recorder", "--ros-args", "-p",
                           f"output:={bag}"], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     node = rclpy.create_node("talker", context=ros_context)
-    from parafoil_guidance.ros_interface import reliable_qos
+    from parafoil_common.ros_interface import reliable_qos
     pub = node.create_publisher(Odometry, "/parafoil/odom", reliable_qos(depth=1000))
     t0 = time.monotonic()
     while pub.get_subscription_count() == 0 and time.monotonic() - t0 < 30:
@@ -185,7 +185,7 @@ def test_report_and_replay_reject_a_truncated_bag(tmp_path):
     bad.mkdir()
     (bad / "bad_0.mcap").write_bytes(b"\x89MCAP0\r\n" + b"\x01" * 50)
     for exe in ("report", "replay"):
-        r = _ros2("run", "parafoil_sim", exe, str(bad))
+        r = _ros2("run", "parafoil_bringup", exe, str(bad))
         assert r.returncode == 2, (exe, r.stderr)
         assert "truncated or corrupt" in r.stderr and "Traceback" not in r.stderr
 
@@ -193,8 +193,8 @@ def test_report_and_replay_reject_a_truncated_bag(tmp_path):
 def test_replay_republishes_every_message_with_its_timing(ros_context, tmp_path):
     import rclpy
     from nav_msgs.msg import Odometry
-    from parafoil_guidance.ros_interface import odometry_msg, reliable_qos, to_stamp
-    from parafoil_sim.core.bag import BagWriter
+    from parafoil_bringup.core.bag import BagWriter
+    from parafoil_common.ros_interface import odometry_msg, reliable_qos, to_stamp
     from rclpy.serialization import serialize_message
     from rosgraph_msgs.msg import Clock
     w = BagWriter(str(tmp_path / "bag"))
@@ -213,7 +213,7 @@ def test_replay_republishes_every_message_with_its_timing(ros_context, tmp_path)
                              reliable_qos(depth=1000))
     node.create_subscription(Clock, "/clock", lambda m: clocks.append(m), 100)
     env = dict(os.environ, ROS_DOMAIN_ID=str(ros_context.get_domain_id()))
-    p = subprocess.Popen([sys.executable, ROS2, "run", "parafoil_sim", "replay", str(tmp_path / "bag"), "--rate",
+    p = subprocess.Popen([sys.executable, ROS2, "run", "parafoil_bringup", "replay", str(tmp_path / "bag"), "--rate",
                           "2"], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     from rclpy.executors import SingleThreadedExecutor
     ex = SingleThreadedExecutor(context=ros_context)

@@ -9,6 +9,7 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ROS2 = os.path.join(ROOT, "tools", "bin", "ros2")
+PACKAGES = ("parafoil_common", "parafoil_guidance", "parafoil_control", "parafoil_sim", "parafoil_bringup")
 needs_ws = pytest.mark.skipif(not os.environ.get("AMENT_PREFIX_PATH"),
                               reason="needs `source env.sh` (make test does this)")
 
@@ -77,24 +78,25 @@ def test_plan_command_writes_solution(tmp_path):
 
 def test_cores_import_without_rclpy():
     code = ("import sys; sys.modules['rclpy'] = None\n"
-            "import parafoil_guidance.core, parafoil_control.core, parafoil_sim.core.closed_loop\n"
+            "import parafoil_guidance.core, parafoil_control.core, parafoil_bringup.core.closed_loop\n"
             "print('ok')")
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(
-        os.path.join(ROOT, p) for p in ("parafoil_guidance", "parafoil_control", "parafoil_sim")))
+        os.path.join(ROOT, p) for p in PACKAGES))
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert r.returncode == 0 and "ok" in r.stdout, r.stderr
 
 
 @needs_ws
 def test_colcon_build_of_the_packages_alone(tmp_path):
-    """The three packages build with plain colcon (no project scripts) into a scratch workspace."""
+    """The packages build with plain colcon (no project scripts) into a scratch workspace."""
     src = tmp_path / "src"
     src.mkdir()
-    for p in ("parafoil_guidance", "parafoil_control", "parafoil_sim"):
+    for p in PACKAGES:
         os.symlink(os.path.join(ROOT, p), src / p)
     colcon = os.path.join(os.path.dirname(sys.executable), "colcon")
     r = subprocess.run([colcon, "--log-base", str(tmp_path / "log"), "build", "--base-paths", str(src),
                         "--build-base", str(tmp_path / "build"), "--install-base", str(tmp_path / "install")],
                        capture_output=True, text=True, cwd=tmp_path, timeout=300)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert os.access(tmp_path / "install" / "parafoil_sim" / "lib" / "parafoil_sim" / "montecarlo", os.X_OK)
+    assert os.access(tmp_path / "install" / "parafoil_bringup" / "lib" / "parafoil_bringup" / "montecarlo", os.X_OK)
+    assert os.access(tmp_path / "install" / "parafoil_guidance" / "lib" / "parafoil_guidance" / "em_node", os.X_OK)

@@ -1,5 +1,7 @@
-"""Control node: tracks the newest reference (MultiDOFJointTrajectory) at the navigation rate
-and publishes brake commands (sensor_msgs/JointState, stamped with the navigation sample).
+"""Control node: follows the newest guidance output at the navigation rate (a reference
+trajectory, MultiDOFJointTrajectory, from the SCP guidance; a heading command, PoseStamped, from
+the EM guidance) and publishes brake commands (sensor_msgs/JointState, stamped with the
+navigation sample).
 
 Fallbacks, all announced on /parafoil/control/diagnostics and in the log:
 * no reference yet, or the guidance silent for ``guidance_timeout_s`` (sim time): keep flying the
@@ -12,12 +14,14 @@ guidance to acknowledge that sample, so it always uses the plan made from it.
 import math
 import time
 
-from parafoil_guidance.core.timebase import TIME_TOLERANCE_S
-from parafoil_guidance.ros_interface import (
+from parafoil_common.core import TIME_TOLERANCE_S, HeadingCommand
+from parafoil_common.ros_interface import (
     BRAKE_NAMES,
     TOPIC,
     declare,
     diagnostic_array,
+    diagnostic_values,
+    heading_command_from_msg,
     latched_qos,
     odometry_state,
     plan_from_trajectory,
@@ -62,7 +66,7 @@ class ControlNode(Node):
                             "each sample (lockstep)")
         self.sync_timeout_s = declare(self, "sync_timeout_s", 0.5, "max wall wait for that (s)", 0.0, 10.0)
         from diagnostic_msgs.msg import DiagnosticArray
-        from geometry_msgs.msg import PointStamped
+        from geometry_msgs.msg import PointStamped, PoseStamped
         from nav_msgs.msg import Odometry
         from sensor_msgs.msg import JointState
         from trajectory_msgs.msg import MultiDOFJointTrajectory
@@ -71,11 +75,14 @@ class ControlNode(Node):
         self.pub_diag = self.create_publisher(DiagnosticArray, TOPIC["control_diag"], reliable_qos())
         self.create_subscription(Odometry, TOPIC["odom"], self._on_odom, reliable_qos())
         self.create_subscription(MultiDOFJointTrajectory, TOPIC["trajectory"], self._on_traj, latched_qos())
+        self.create_subscription(PoseStamped, TOPIC["heading_cmd"], self._on_heading, reliable_qos())
         self.create_subscription(DiagnosticArray, TOPIC["guidance_diag"], self._on_guidance, reliable_qos())
         self.create_subscription(PointStamped, TOPIC["target"], self._on_target, reliable_qos())
-        self.plan = None
-        self.plan_received_t = None
+        self.output = None                  # newest guidance output: ReferenceTrajectory | HeadingCommand
+        self.output_t = None                # the time it was made for
         self.guidance_stamp = -math.inf     # newest sample the guidance acknowledged
+        self.heading_expected = -math.inf   # newest sample acknowledged with a heading command sent
+        self.heading_stamp = -math.inf      # newest heading command received
         self.guidance_seen_t = None         # sim time of that acknowledgement
         self.guidance_responsive = True
         self.pending = None                 # odometry sample waiting for the guidance
@@ -95,8 +102,25 @@ class ControlNode(Node):
         if plan is None:
             self.get_logger().warning("control: unusable trajectory ignored (empty, non-finite or unordered)")
             return
-        self.plan = plan
-        self.plan_received_t = plan.t[0]
+        self.output, self.output_t = plan, plan.t[0]
+
+    def _on_heading(self, msg):
+        cmd = heading_command_from_msg(msg)
+        if cmd is None:
+            self.get_logger().warning("control: non-finite heading command ignored", throttle_duration_sec=5.0)
+            return
+        self.output, self.output_t = cmd, cmd.t
+        self.heading_stamp = max(self.heading_stamp, cmd.t)
+        self._control_pending()
+
+    def _acknowledged(self, t):
+        """The guidance has answered the sample at t (and its heading command, if it sent one, is in)."""
+        tol = TIME_TOLERANCE_S
+        return self.guidance_stamp >= t - tol and (self.heading_expected < t - tol or self.heading_stamp >= t - tol)
+
+    def _control_pending(self):
+        if self.pending is not None and self._acknowledged(self.pending.t):
+            self._control(self.pending)
 
     def _on_guidance(self, msg):
         t = to_sec(msg.header.stamp)
@@ -105,12 +129,13 @@ class ControlNode(Node):
         if not self.guidance_responsive:
             self.get_logger().info("control: guidance is back")
         self.guidance_responsive = True
-        if self.pending is not None and t >= self.pending[0] - TIME_TOLERANCE_S:
-            self._control(self.pending)
+        if diagnostic_values(msg).get("output") == "heading_cmd":
+            self.heading_expected = max(self.heading_expected, t)
+        self._control_pending()
 
     def _on_odom(self, msg):
         sample = odometry_state(msg)
-        if self.sync and self.guidance_responsive and self.guidance_stamp < sample[0] - TIME_TOLERANCE_S:
+        if self.sync and self.guidance_responsive and not self._acknowledged(sample.t):
             self.pending, self.pending_wall = sample, time.monotonic()
             return
         self._control(sample)
@@ -127,19 +152,15 @@ class ControlNode(Node):
 
     def _control(self, sample):
         self.pending = None
-        t, pos, vel, heading, yaw_rate = sample
+        t = sample.t
         self.steps += 1
         lost = self._guidance_lost(t)
-        plan_ok = self.plan is not None and (not lost or (t - self.plan_received_t <= self.stale_after_s
-                                                          and t <= self.plan.t[-1]))
-        if plan_ok:
-            mode = "track" if not lost else "track_last_plan"
-            cmd = self.ctrl.track(t, pos[0], pos[1], pos[2], heading, yaw_rate, self.plan.sample(t))
-        else:
-            mode = "homing"
-            bearing = math.atan2(self.target[1] - pos[1], self.target[0] - pos[0]) if all(
-                math.isfinite(v) for v in pos[:2]) else heading
-            cmd = self.ctrl.steer_heading(t, pos[2], heading, yaw_rate, bearing, mode="homing")
+        out = self.output
+        # a lost guidance's last output is flown while it is young (and, for a plan, not finished)
+        out_ok = out is not None and (not lost or (t - self.output_t <= self.stale_after_s and (
+            isinstance(out, HeadingCommand) or t <= out.t[-1])))
+        mode = ("track" if not lost else "track_last_plan") if out_ok else "homing"
+        cmd = self.ctrl.follow(sample, out if out_ok else None, self.target)
         if cmd.mode in ("invalid_input",):
             mode = "hold_invalid_nav"
         left, right = cmd.left, cmd.right

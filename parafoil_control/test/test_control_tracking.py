@@ -1,24 +1,27 @@
 """Tracking controllers: saturation, anti-windup, NaN safety, brake mixing."""
 import pytest
+from parafoil_common.core import ReferenceSample
 from parafoil_control.core import ControllerGains, TrackingController, mix_brakes
+
+REF0 = ReferenceSample(0.0, 0.0, 0.0, 0.0)
 
 
 def test_controller_never_emits_nan_and_saturates_cleanly():
     c = TrackingController(ControllerGains())
-    cmd = c.track(0.0, 0.0, 0.0, 100.0, 0.0, 0.0, (0.0, 0.0, 0.0, 0.0))
+    cmd = c.track(0.0, 0.0, 0.0, 100.0, 0.0, 0.0, REF0)
     assert cmd.mode == "track"
-    bad = c.track(0.1, float("nan"), 0.0, 100.0, 0.0, 0.0, (0.0, 0.0, 0.0, 0.0))
+    bad = c.track(0.1, float("nan"), 0.0, 100.0, 0.0, 0.0, REF0)
     assert bad.mode == "invalid_input" and (bad.left, bad.right) == (cmd.left, cmd.right)
     # a huge heading error saturates the turn-rate command and the brake
-    big = c.track(0.2, 0.0, 0.0, 100.0, 0.0, 0.0, (0.0, 0.0, 3.0, 5.0))
+    big = c.track(0.2, 0.0, 0.0, 100.0, 0.0, 0.0, ReferenceSample(0.0, 0.0, 3.0, 5.0))
     assert big.turn_rate_cmd_rps == c.g.max_turn_rate_rps
     assert 0.0 <= big.left <= 1.0 and 0.0 <= big.right <= 1.0
     # anti-windup: while the symmetric brake is saturated by a large along-track error, the
     # integrator does not grow (clamping), so the brake leaves saturation as soon as the error goes
-    c.track(0.3, 500.0, 0.0, 100.0, 0.0, 0.0, (0.0, 0.0, 0.0, 0.0))
+    c.track(0.3, 500.0, 0.0, 100.0, 0.0, 0.0, REF0)
     i0 = c.i_along
     for k in range(200):
-        cmd = c.track(0.4 + 0.1 * k, 500.0, 0.0, 100.0, 0.0, 0.0, (0.0, 0.0, 0.0, 0.0))
+        cmd = c.track(0.4 + 0.1 * k, 500.0, 0.0, 100.0, 0.0, 0.0, REF0)
         assert cmd.sym == c.g.ds_max
     assert c.i_along == i0
 

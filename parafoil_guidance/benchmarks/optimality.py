@@ -16,7 +16,8 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+_here = os.path.dirname(__file__)
+sys.path[:0] = [os.path.join(_here, ".."), os.path.join(_here, "..", "..", "parafoil_common")]
 from parafoil_guidance.core import ScpGuidance  # noqa: E402
 from parafoil_guidance.core.cases import random_problem  # noqa: E402
 from parafoil_guidance.core.model import GL_NODES  # noqa: E402

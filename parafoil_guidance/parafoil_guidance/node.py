@@ -1,7 +1,11 @@
-"""Guidance node: replans with the SCP (core.Replanner: period/deviation triggers, warm start)
-and publishes the reference (nav_msgs/Path + trajectory_msgs/MultiDOFJointTrajectory) and
-diagnostics. The solver runs in a worker thread, off the executor, so subscriptions and
-parameter services stay responsive while it solves; only the newest navigation sample is kept.
+"""Guidance nodes. ``guidance_node`` replans with the SCP (core.Replanner: period/deviation
+triggers, warm start) and publishes the reference (nav_msgs/Path +
+trajectory_msgs/MultiDOFJointTrajectory); ``em_node`` runs the energy-management baseline
+(core.EnergyManagementGuidance) and publishes heading commands (geometry_msgs/PoseStamped). Both
+publish diagnostics and are the same node class around the one guidance interface.
+
+The guidance runs in a worker thread, off the executor, so subscriptions and parameter services
+stay responsive while it solves; only the newest navigation sample is kept.
 Every processed sample is acknowledged by a diagnostics message with the sample's stamp (the
 controller uses it to act on the newest plan in lockstep runs).
 """
@@ -9,13 +13,12 @@ import math
 import threading
 import time
 
-from rclpy.node import Node
-
-from .core import Replanner, ReplanSettings, ScpSettings
-from .ros_interface import (
+from parafoil_common.core import HeadingCommand
+from parafoil_common.ros_interface import (
     TOPIC,
     declare,
     diagnostic_array,
+    heading_command_msg,
     latched_qos,
     odometry_state,
     plan_msgs,
@@ -23,6 +26,9 @@ from .ros_interface import (
     run_node,
     wind_profile_from_msg,
 )
+from rclpy.node import Node
+
+from .core import EmSettings, EnergyManagementGuidance, Replanner, ReplanSettings, ScpSettings
 
 
 def declare_replan_settings(node):
@@ -61,24 +67,52 @@ def declare_replan_settings(node):
     )
 
 
+def declare_em_settings(node):
+    d = EmSettings()
+    return EmSettings(
+        final_approach_altitude_m=declare(node, "final_approach_altitude_m", d.final_approach_altitude_m,
+                                          "height at the start of the final approach (m)", 1.0, 2000.0),
+        emc_upwind_m=declare(node, "emc_upwind_m", d.emc_upwind_m, "energy-management centre upwind of the "
+                             "target (m)", 0.0, 1e4),
+        loiter_radius_m=declare(node, "loiter_radius_m", d.loiter_radius_m, "loiter radius about the EMC (m)",
+                                1.0, 5000.0),
+        energy_margin=declare(node, "energy_margin", d.energy_margin, "leave the EMC when h <= margin x h needed",
+                              1.0, 5.0),
+        target_x_m=declare(node, "target_x_m", d.target_x_m, "target east (m, map)", -1e5, 1e5),
+        target_y_m=declare(node, "target_y_m", d.target_y_m, "target north (m, map)", -1e5, 1e5),
+    )
+
+
 class GuidanceNode(Node):
-    def __init__(self, context=None, parameter_overrides=None):
+    KIND = "scp"
+
+    def __init__(self, context=None, parameter_overrides=None, kind=None):
         super().__init__("parafoil_guidance", context=context, parameter_overrides=parameter_overrides or [])
-        settings = declare_replan_settings(self)
-        sd = ScpSettings()
-        scp = ScpSettings(
-            max_iterations=declare(self, "scp_max_iterations", sd.max_iterations, "SCP iteration cap", 1, 200),
-            time_budget_s=declare(self, "scp_time_budget_s", sd.time_budget_s, "SCP wall-time budget (s)", 0.001, 30.0))
-        self.replanner = Replanner(settings, scp)
+        self.kind = kind or self.KIND
+        if self.kind == "em":
+            settings = declare_em_settings(self)
+            self.guidance = EnergyManagementGuidance(settings)
+            describe = f"energy management (EM baseline), loiter radius {settings.loiter_radius_m} m"
+        else:
+            settings = declare_replan_settings(self)
+            sd = ScpSettings()
+            scp = ScpSettings(
+                max_iterations=declare(self, "scp_max_iterations", sd.max_iterations, "SCP iteration cap", 1, 200),
+                time_budget_s=declare(self, "scp_time_budget_s", sd.time_budget_s, "SCP wall-time budget (s)",
+                                      0.001, 30.0))
+            self.guidance = Replanner(settings, scp)
+            describe = (f"SCP N={settings.nodes}, replan every {settings.period_s} s or {settings.deviation_m} m "
+                        "off")
         self.wind_wait_s = declare(self, "wind_wait_s", 1.0, "wall time to wait for the wind profile on a sample", 0.0,
                                    60.0)
         from diagnostic_msgs.msg import DiagnosticArray
-        from geometry_msgs.msg import PointStamped
+        from geometry_msgs.msg import PointStamped, PoseStamped
         from nav_msgs.msg import Odometry, Path
         from std_msgs.msg import Float64MultiArray
         from trajectory_msgs.msg import MultiDOFJointTrajectory
         self.pub_path = self.create_publisher(Path, TOPIC["path"], latched_qos())
         self.pub_traj = self.create_publisher(MultiDOFJointTrajectory, TOPIC["trajectory"], latched_qos())
+        self.pub_heading = self.create_publisher(PoseStamped, TOPIC["heading_cmd"], reliable_qos())
         self.pub_diag = self.create_publisher(DiagnosticArray, TOPIC["guidance_diag"], reliable_qos())
         self.create_subscription(Odometry, TOPIC["odom"], self._on_odom, reliable_qos())
         self.create_subscription(Float64MultiArray, TOPIC["wind_profile"], self._on_wind, latched_qos())
@@ -90,8 +124,7 @@ class GuidanceNode(Node):
         self.plans = 0
         self._worker = threading.Thread(target=self._work, name="scp", daemon=True)
         self._worker.start()
-        self.get_logger().info(f"guidance: SCP N={settings.nodes}, replan every {settings.period_s} s or "
-                               f"{settings.deviation_m} m off, target ({settings.target_x_m}, {settings.target_y_m})")
+        self.get_logger().info(f"guidance: {describe}, target ({settings.target_x_m}, {settings.target_y_m})")
 
     def _on_wind(self, msg):
         try:
@@ -105,8 +138,7 @@ class GuidanceNode(Node):
         if not (math.isfinite(x) and math.isfinite(y)):
             self.get_logger().error("guidance: non-finite target ignored")
             return
-        self.replanner.s.target_x_m, self.replanner.s.target_y_m = float(x), float(y)
-        self.replanner.t_last = -math.inf   # replan now
+        self.guidance.set_target(x, y)   # the SCP replans at the next sample
         self.get_logger().info(f"guidance: new target ({x:.1f}, {y:.1f}) m")
 
     def _on_odom(self, msg):
@@ -128,7 +160,7 @@ class GuidanceNode(Node):
                 self.get_logger().error(f"guidance: replan failed: {type(e).__name__}: {e}")
 
     def _process(self, sample):
-        t, pos, vel, heading, _ = sample
+        t, pos = sample.t, sample.position_m
         t_wait = time.monotonic()
         while self.wind is None and time.monotonic() - t_wait < self.wind_wait_s:
             time.sleep(0.005)   # the latched profile is usually in flight while the first sample arrives
@@ -136,7 +168,11 @@ class GuidanceNode(Node):
             self._diag(t, 1, "waiting for the wind profile", {})
             return
         w0 = time.perf_counter()
-        plan = self.replanner.update(t, pos, vel, heading, self.wind)
+        out = self.guidance.step(sample, self.wind)
+        heading_cmd = out if isinstance(out, HeadingCommand) else None
+        plan = None if heading_cmd is not None else out
+        if heading_cmd is not None:
+            self.pub_heading.publish(heading_command_msg(heading_cmd, pos))
         if plan is not None:
             self.plans += 1
             path, traj = plan_msgs(plan)
@@ -148,18 +184,21 @@ class GuidanceNode(Node):
                 self.get_logger().info(msg, throttle_duration_sec=10.0)
             else:
                 self.get_logger().warning(msg)
-        p = self.replanner.plan
+        p = self.guidance.output
         values = {"plans": self.plans, "new_plan": plan is not None, "processing_ms": (time.perf_counter() - w0) * 1e3}
+        if heading_cmd is not None:
+            values.update(output="heading_cmd", phase=heading_cmd.phase, heading_cmd_rad=heading_cmd.heading_rad)
         if plan is not None:
             values.update(iterations=plan.iterations, solve_time_ms=plan.solve_time_s * 1e3,
                           iteration_times_ms=",".join(f"{x * 1e3:.2f}" for x in plan.iteration_times_s),
                           cost=plan.cost, terminal_miss_m=plan.terminal_miss_m,
                           terminal_heading_error_rad=plan.terminal_heading_error_rad, converged=plan.converged,
                           status=plan.status)
-        if self.replanner.last_error:
-            values["last_error"] = self.replanner.last_error
-            self.replanner.last_error = ""
-        level, text = (0, "tracking plan") if p is not None else (1, "no plan yet")
+        if self.guidance.last_error:
+            values["last_error"] = self.guidance.last_error
+            self.guidance.last_error = ""
+        level, text = (0, "tracking plan" if heading_cmd is None else "heading command") if p is not None else (
+            1, "no output yet")
         self._diag(t, level, text, values)
 
     def _diag(self, t, level, text, values):
@@ -172,8 +211,16 @@ class GuidanceNode(Node):
         self._worker.join(timeout=2.0)
 
 
+class EmNode(GuidanceNode):
+    KIND = "em"
+
+
 def main(args=None):
     return run_node(GuidanceNode, args, "guidance_node")
+
+
+def main_em(args=None):
+    return run_node(EmNode, args, "em_node")
 
 
 if __name__ == "__main__":

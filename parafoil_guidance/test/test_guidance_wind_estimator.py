@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 import pytest
-from parafoil_guidance.core import WindProfile
+from parafoil_common.core import WindProfile
 from parafoil_guidance.core.wind_estimator import WindEstimator
 
 

@@ -8,7 +8,7 @@ import sys
 import time
 
 sys.path[:0] = [os.path.join(os.path.dirname(__file__), ".."),
-                os.path.join(os.path.dirname(__file__), "..", "..", "parafoil_guidance")]
+                os.path.join(os.path.dirname(__file__), "..", "..", "parafoil_common")]
 from parafoil_sim.core.environment.wind import power_law_profile  # noqa: E402
 from parafoil_sim.core.simulator import InitialState, SimConfig, Simulator  # noqa: E402
 

@@ -11,8 +11,8 @@ never freezes the simulation.
 import math
 import time
 
-from parafoil_guidance.core.timebase import TIME_TOLERANCE_S
-from parafoil_guidance.ros_interface import (
+from parafoil_common.core import TIME_TOLERANCE_S, landing_errors, landing_heading_rad
+from parafoil_common.ros_interface import (
     BRAKE_NAMES,
     TOPIC,
     declare,
@@ -28,14 +28,14 @@ from parafoil_guidance.ros_interface import (
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
-from .core.closed_loop import Scenario, build_sim, known_wind, landing_errors, landing_state, truth_wind
+from .core.scenario import FlightConditions, build_sim, known_wind, landing_state, truth_wind
 
 
 def declare_scenario(node):
-    """Scenario parameters (the same fields as core.closed_loop.Scenario). Defaults: the `make land`
-    mission of config/sim.yaml (tested equal), so a bare `ros2 run parafoil_sim sim_node` flies it."""
-    d = Scenario()
-    return Scenario(
+    """FlightConditions parameters (core.scenario). Defaults: the `make land` mission of
+    config/sim.yaml (tested equal), so a bare `ros2 run parafoil_sim sim_node` flies it."""
+    d = FlightConditions()
+    return FlightConditions(
         seed=declare(node, "seed", 1, "turbulence / noise seed", 0, 2 ** 31 - 1),
         vehicle=declare(node, "vehicle", d.vehicle, "vehicle parameter set", choices=("snowflake", "heavy")),
         mass_factor=declare(node, "mass_factor", d.mass_factor, "payload mass scale", 0.5, 2.0),
@@ -73,8 +73,7 @@ class SimNode(Node):
         self.truth = truth_wind(self.scn)
         self.known = known_wind(self.scn, self.truth)
         self.sim = build_sim(self.scn, self.truth)
-        from parafoil_guidance.core import Replanner, ReplanSettings
-        self.psi_f = Replanner(ReplanSettings()).target_heading(self.known)
+        self.psi_f = landing_heading_rad(self.known)   # what the report measures the heading error to
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import Vector3Stamped
         from nav_msgs.msg import Odometry

@@ -44,7 +44,7 @@ def test_trim_glide_matches_published_snowflake():
 def test_uniform_wind_does_not_change_flight_relative_to_air(from_rad):
     """Galilean invariance: in a uniform steady wind the air-relative trim equals the still-air
     trim, the heading does not weathervane, and ground velocity = air velocity + wind."""
-    from parafoil_guidance.core import WindProfile
+    from parafoil_common.core import WindProfile
 
     def fly(wind_en):
         sim = Simulator(SimConfig(turbulence=TurbulenceSettings(level="none"), initial=InitialState(z_m=3000.0),
@@ -152,7 +152,7 @@ def test_turbulent_flight_depends_smoothly_on_the_commands():
     """A 1e-12 change of one brake command must stay a ~1e-12 m change of the flight, turbulence or
     not (the gust filters' noise covariance was once a difference of two ~1/4 terms equal to
     ~h^3/3: its rounding noise turned this into 2e-7 m after 6 s)."""
-    from parafoil_guidance.core import WindProfile
+    from parafoil_common.core import WindProfile
 
     def fly(eps):
         sim = Simulator(SimConfig(vehicle=load_vehicle("snowflake"), turbulence=TurbulenceSettings(level="light"),

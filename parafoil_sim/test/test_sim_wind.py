@@ -44,7 +44,7 @@ def test_gust_axes_follow_the_mean_wind_not_the_vehicle():
     """Low-altitude axes: u along the horizontal mean wind. With the wind blowing to the north and
     the HF band off, the north gust is the LF band's u output and the east gust its v output (v to
     the right of the wind), whatever the vehicle does (the field has no heading input: a turn cannot rotate a gust)."""
-    from parafoil_guidance.core import WindProfile
+    from parafoil_common.core import WindProfile
     from parafoil_sim.core.environment.wind import TurbulenceSettings, WindField
     steady = WindProfile(np.array([0.0, 1000.0]), np.zeros(2), np.array([3.0, 3.0]))
     wf = WindField(steady, TurbulenceSettings(level="light", hf_intensity_scale=0.0), seed=4)

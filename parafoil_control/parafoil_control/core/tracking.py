@@ -12,9 +12,7 @@ deflection (TurnRateMap). Until a planned turn excites it, k keeps its prior (a 
 import math
 from dataclasses import dataclass
 
-
-def wrap_pi(a):
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
+from parafoil_common.core import HeadingCommand, NavState, wrap_pi
 
 
 def finite(*xs):
@@ -135,12 +133,24 @@ class TrackingController:
         self.last = BrakeCommand(left, right, right - left, 0.5 * (left + right), turn_rate_cmd, mode)
         return self.last
 
+    def follow(self, nav: NavState, output, target_xy=(0.0, 0.0)):
+        """Brake command for a guidance output: a reference trajectory is tracked, a HeadingCommand
+        is held, None (no usable guidance) homes on the target."""
+        x, y, z = nav.position_m
+        if isinstance(output, HeadingCommand):
+            return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, output.heading_rad,
+                                      mode=output.phase)
+        if output is not None:
+            return self.track(nav.t, x, y, z, nav.heading_rad, nav.yaw_rate_rps, output.sample(nav.t))
+        bearing = math.atan2(target_xy[1] - y, target_xy[0] - x) if finite(x, y) else nav.heading_rad
+        return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, bearing, mode="homing")
+
     def track(self, t, x, y, z, heading, yaw_rate, ref):
-        """ref: (x_ref, y_ref, heading_ref, turn_rate_ff) at time t. Returns BrakeCommand."""
+        """ref: ReferenceSample (x, y, heading, turn-rate feedforward) at time t. Returns BrakeCommand."""
         g = self.g
         if not finite(t, x, y, z, heading, yaw_rate) or ref is None or not finite(*ref):
             return self.hold("invalid_input")
-        self.map.update(t, self.last.asym, yaw_rate, ref[3])
+        self.map.update(t, self.last.asym, yaw_rate, ref.turn_rate_rps)
         dt = 0.0 if self._t_prev is None else min(max(t - self._t_prev, 0.0), 1.0)
         self._t_prev = t
         x_ref, y_ref, h_ref, ff = ref

@@ -1,12 +1,16 @@
 """ROS-free guidance core (numpy + Clarabel): importable without rclpy."""
+from parafoil_common.core import WindProfile
+
 from .atmosphere import density_kgpm3
+from .energy_management import EmSettings, EnergyManagementGuidance
+from .guidance import GUIDANCES, make_guidance
 from .model import DescentModel
 from .problem import GuidanceProblem, ProblemError, Weights
 from .replanner import Replanner, ReplanSettings
 from .scp import Plan, ScpGuidance, ScpSettings
-from .wind_profile import WindProfile
 
 __all__ = [
-    "DescentModel", "GuidanceProblem", "Plan", "ProblemError", "Replanner", "ReplanSettings",
-    "ScpGuidance", "ScpSettings", "Weights", "WindProfile", "density_kgpm3",
+    "GUIDANCES", "DescentModel", "EmSettings", "EnergyManagementGuidance", "GuidanceProblem", "Plan", "ProblemError",
+    "Replanner", "ReplanSettings", "ScpGuidance", "ScpSettings", "Weights", "WindProfile", "density_kgpm3",
+    "make_guidance",
 ]

@@ -3,9 +3,9 @@ start distance 0.3-3 km, altitude 300-1500 m, wind 0-8 m/s (with shear), any hea
 Vehicle speeds: the public SCP implementation's 18.5 m/s / 7.9 m/s, 0.2187 rad/s
 (REFERENCE_NOTES.md, yuliangzhong/6dof_parafoil_simulation)."""
 import numpy as np
+from parafoil_common.core import WindProfile
 
 from .problem import GuidanceProblem
-from .wind_profile import WindProfile
 
 
 def random_problem(rng: np.random.Generator, nodes=40, airspeed_mps=18.5, sink_rate_mps=7.9,

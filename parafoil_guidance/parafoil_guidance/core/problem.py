@@ -9,8 +9,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from .wind_profile import WindProfile
+from parafoil_common.core import WindProfile
 
 
 class ProblemError(ValueError):

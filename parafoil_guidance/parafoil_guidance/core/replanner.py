@@ -5,11 +5,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from parafoil_common.core import NavState, landing_heading_rad
+from parafoil_common.core.timebase import TIME_TOLERANCE_S
 
 from .model import DescentModel
 from .problem import GuidanceProblem, ProblemError, Weights
 from .scp import Plan, ScpGuidance, ScpSettings
-from .timebase import TIME_TOLERANCE_S
 from .wind_estimator import WindEstimator, WindEstimatorSettings
 
 
@@ -84,13 +85,24 @@ class Replanner:
         self.history = []   # plans' diagnostics (iterations, solve time, status)
         self.last_error = ""
 
-    def target_heading(self, wind):
+    @property
+    def output(self) -> Plan | None:
+        """What the controller tracks: the newest plan (None before the first)."""
+        return self.plan
+
+    def landing_heading(self, wind):
         if self.s.target_heading_rad is not None:
             return self.s.target_heading_rad
-        w0 = wind(0.0)
-        if math.hypot(w0[0], w0[1]) < 0.5:
-            return self.s.fallback_heading_rad
-        return math.atan2(-w0[1], -w0[0])
+        return landing_heading_rad(wind, self.s.fallback_heading_rad)
+
+    def set_target(self, x_m, y_m):
+        """New target: replan at the next sample."""
+        self.s.target_x_m, self.s.target_y_m = float(x_m), float(y_m)
+        self.t_last = -math.inf
+
+    def step(self, nav: NavState, wind) -> Plan | None:
+        """Feed one navigation sample (the interface shared with the EM guidance)."""
+        return self.update(nav.t, nav.position_m, nav.velocity_mps, nav.heading_rad, wind)
 
     def _filter(self, t, airspeed, sink):
         if self.t_filter is None:
@@ -141,19 +153,20 @@ class Replanner:
             return None
         due = t - self.t_last >= self.s.period_s - TIME_TOLERANCE_S
         if self.plan is not None and not due and not force:
-            xr, yr, _, _ = self.plan.sample(t)
+            ref = self.plan.sample(t)
+            xr, yr = ref.x_m, ref.y_m
             if math.hypot(x - xr, y - yr) < self.s.deviation_m:
                 return None
         try:
             problem = GuidanceProblem(
                 x_m=x, y_m=y, z_m=z, heading_rad=float(heading), target_x_m=self.s.target_x_m,
-                target_y_m=self.s.target_y_m, target_heading_rad=self.target_heading(wind),
+                target_y_m=self.s.target_y_m, target_heading_rad=self.landing_heading(wind),
                 airspeed_mps=self.airspeed, sink_rate_mps=self._planning_sink(z),
                 max_turn_rate_rps=self.s.max_turn_rate_rps,
                 wind=self.planning_wind(wind, z),
                 weights=Weights(miss=self.s.miss_weight, heading=self.s.heading_weight,
                                 turn_accel=self.s.turn_accel_weight),
-                turn_rate_rps=self.plan.sample(t)[3] if self.plan is not None else None,
+                turn_rate_rps=self.plan.sample(t).turn_rate_rps if self.plan is not None else None,
                 nodes=self.s.nodes, t0_s=float(t), final_approach_s=self.s.final_approach_s,
                 final_approach_turn_rate_rps=self.s.final_approach_turn_rate_rps)
         except ProblemError as e:

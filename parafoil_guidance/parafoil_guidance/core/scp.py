@@ -28,15 +28,11 @@ from dataclasses import dataclass, field
 
 import clarabel
 import numpy as np
+from parafoil_common.core import ReferenceTrajectory, ros_time_s, wrap_pi
 from scipy import sparse
 
 from .model import GL_NODES, DescentModel
 from .problem import GuidanceProblem
-from .timebase import ros_time_s
-
-
-def wrap_pi(a):
-    return (np.asarray(a) + np.pi) % (2.0 * np.pi) - np.pi
 
 
 def first_turn_rad(problem):
@@ -57,16 +53,9 @@ class ScpSettings:
 
 
 @dataclass
-class Plan:
-    """Time-stamped reference; arrays over the N nodes. Heading is continuous (unwrapped)."""
+class Plan(ReferenceTrajectory):
+    """A reference trajectory made by the SCP, with the solve's diagnostics."""
 
-    t: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    z: np.ndarray
-    heading: np.ndarray
-    turn_rate: np.ndarray          # feedforward psi_dot, piecewise constant: [t_k, t_k+1)
-    airspeed: np.ndarray
     iterations: int = 0
     solve_time_s: float = 0.0
     iteration_times_s: list = field(default_factory=list)
@@ -87,13 +76,6 @@ class Plan:
                    terminal_heading_error_rad=self.terminal_heading_error_rad,
                    converged=self.converged, status=self.status)
         return arr
-
-    def sample(self, t_s):
-        """Reference at time t (clamped to the plan): x, y, heading, turn rate."""
-        t = float(np.clip(t_s, self.t[0], self.t[-1]))
-        k = int(np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.t) - 2))
-        return (float(np.interp(t, self.t, self.x)), float(np.interp(t, self.t, self.y)),
-                float(np.interp(t, self.t, self.heading)), float(self.turn_rate[k]))
 
 
 class _Discretization:

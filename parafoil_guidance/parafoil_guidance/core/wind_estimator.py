@@ -23,9 +23,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from .timebase import TIME_TOLERANCE_S
-from .wind_profile import WindProfile
+from parafoil_common.core import WindProfile
+from parafoil_common.core.timebase import TIME_TOLERANCE_S
 
 
 @dataclass

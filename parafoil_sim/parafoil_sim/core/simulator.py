@@ -9,25 +9,11 @@ from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
-from parafoil_guidance.core.timebase import ros_time_s
+from parafoil_common.core import NavState, WindProfile, ros_time_s
 
 from .dynamics.sixdof import SixDofModel, euler_from_quat, quat_from_euler, rotation_matrix
 from .environment import atmosphere
 from .environment.wind import TurbulenceSettings, WindField
-
-
-@dataclass
-class NavState:
-    """Navigation output, ENU world frame (REP-103), SI. heading: CCW from east (yaw)."""
-
-    t: float
-    position_m: np.ndarray
-    velocity_mps: np.ndarray
-    heading_rad: float
-    yaw_rate_rps: float
-    roll_rad: float = 0.0
-    pitch_rad: float = 0.0
-    valid: bool = True
 
 
 @dataclass
@@ -57,7 +43,7 @@ class InitialState:
 @dataclass
 class SimConfig:
     vehicle: object = None
-    wind_profile: object = None            # parafoil_guidance WindProfile (steady part)
+    wind_profile: object = None            # parafoil_common WindProfile (steady part)
     turbulence: TurbulenceSettings = field(default_factory=TurbulenceSettings)
     initial: InitialState = field(default_factory=InitialState)
     nav_noise: NavNoise = field(default_factory=NavNoise)
@@ -73,8 +59,6 @@ def enu_to_ned(v):
 
 class Simulator:
     def __init__(self, config: SimConfig):
-        from parafoil_guidance.core import WindProfile
-
         from .vehicle import load_vehicle
 
         self.cfg = config

@@ -1,6 +1,6 @@
 """Wind: steady profile + Dryden turbulence (MIL-F-8785C), two gust bands, seeded.
 
-Steady part: an altitude table (parafoil_guidance WindProfile), e.g. from a power-law shear.
+Steady part: an altitude table (parafoil_common WindProfile), e.g. from a power-law shear.
 Gusts (MIL-F-8785C, low altitude, h in ft below 1000 ft; REFERENCE_NOTES.md):
   L_w = h, L_u = L_v = h / (0.177 + 0.000823 h)^1.2, sigma_w = 0.1 W20,
   sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4; above 2000 ft L = 1750 ft; between
@@ -21,6 +21,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from parafoil_common.core import WindProfile
 from scipy.special import gammainc
 
 FT = 0.3048
@@ -160,8 +161,6 @@ def power_law_profile(speed_ref_mps, from_direction_rad, ref_altitude_m=10.0, ex
                       top_m=3000.0, veer_rad_per_km=0.0, samples=31):
     """Steady shear profile as a table. from_direction_rad: ENU angle the wind blows FROM
     (CCW from east). Power-law exponent 1/7: neutral boundary layer (e.g. ESDU / IEC 61400-1)."""
-    from parafoil_guidance.core import WindProfile
-
     alt = np.linspace(0.0, top_m, samples)
     spd = speed_ref_mps * (np.maximum(alt, 1.0) / ref_altitude_m) ** exponent
     to_dir = from_direction_rad + math.pi + veer_rad_per_km * alt / 1000.0

@@ -5,7 +5,7 @@ For each run of a campaign (default: the default campaign), at each gate altitud
 predicted miss, and the touchdown relative to that plan's end point split along / across the
 landing heading (along > 0 = long), the target at the ENU origin. A plan that already predicts a miss at 40 m is out of
 energy or turn; a touchdown far from a plan that predicted none is a tracking or model error.
-Usage: python parafoil_sim/benchmarks/miss_budget.py [--runs 60] [--campaign FILE] [--jobs 2]
+Usage: python parafoil_bringup/benchmarks/miss_budget.py [--runs 60] [--campaign FILE] [--jobs 2]
 Prints a table, last line JSON.
 """
 import argparse
@@ -14,8 +14,8 @@ import math
 from multiprocessing import Pool
 
 import numpy as np
-from parafoil_sim.core.campaign import load_campaign, scenario
-from parafoil_sim.core.closed_loop import run
+from parafoil_bringup.core.campaign import load_campaign, scenario
+from parafoil_bringup.core.closed_loop import run
 
 GATES_M = (150.0, 80.0, 40.0, 20.0, 10.0, 5.0)
 

@@ -1,16 +1,20 @@
-"""Baseline: X-38 / PGNC-style energy-management (EM) guidance (REFERENCE_NOTES.md).
+"""Baseline: X-38 / PGNC-style energy-management (EM) guidance, the paper's comparison.
 
 A sequence of heading-command segments switched on altitude/energy: HOMING toward an
 energy-management centre (EMC) upwind of the target; ENERGY MANAGEMENT: circling the EMC while
 there is excess altitude; then to the final-turn point (FTP) downwind of the target at
-(v - w) h_fa / r (the notes' "target + (v - w)(h/r) along the wind direction"), a FINAL TURN of
-~180 deg into the wind, FINAL APPROACH toward the target into the wind, and FLARE (done by the
-shared controller). Heading commands are tracked by the same controller/plant as the SCP.
+(v - w) h_fa / r (target + (v - w)(h/r) along the wind direction, as the X-38 parafoil GNC
+descriptions put it), a FINAL TURN of ~180 deg into the wind, FINAL APPROACH toward the target
+into the wind, and FLARE (done by the shared controller).
+
+Same interface as the SCP ``Replanner`` (``step(nav, wind)``, ``output``, ``landing_heading``):
+its output is a ``HeadingCommand`` instead of a reference trajectory, tracked by the same
+controller and plant.
 """
 import math
 from dataclasses import dataclass
 
-from parafoil_control.core.tracking import wrap_pi
+from parafoil_common.core import HeadingCommand, NavState, landing_heading_rad, wrap_pi
 
 
 @dataclass
@@ -19,13 +23,41 @@ class EmSettings:
     emc_upwind_m: float = 150.0              # EMC offset upwind of the target
     loiter_radius_m: float = 60.0
     energy_margin: float = 1.15              # switch to FTP when h <= margin * h needed
+    target_x_m: float = 0.0
+    target_y_m: float = 0.0
 
 
 class EnergyManagementGuidance:
-    def __init__(self, settings: EmSettings | None = None, target=(0.0, 0.0)):
+    def __init__(self, settings: EmSettings | None = None):
         self.s = settings or EmSettings()
-        self.target = target
         self.phase = "homing"
+        self.output: HeadingCommand | None = None
+        self.history = []       # EM makes no plans: kept empty for the shared result schema
+        self.last_error = ""
+
+    @property
+    def target(self):
+        return (self.s.target_x_m, self.s.target_y_m)
+
+    def set_target(self, x_m, y_m):
+        self.s.target_x_m, self.s.target_y_m = float(x_m), float(y_m)
+
+    def landing_heading(self, wind):
+        """EM lands into the surface wind (it has no heading target of its own)."""
+        return landing_heading_rad(wind)
+
+    def step(self, nav: NavState, wind) -> HeadingCommand | None:
+        """One navigation sample -> the heading command (also kept as ``output``); a non-finite
+        sample is ignored (returns None, the last command stands)."""
+        if not nav.is_finite():
+            self.last_error = "non-finite navigation sample ignored"
+            return None
+        pos, vel = nav.position_m, nav.velocity_mps
+        w = wind(pos[2])
+        air = math.hypot(vel[0] - w[0], vel[1] - w[1])
+        h_des = self.heading_command(pos[0], pos[1], pos[2], nav.heading_rad, air, -vel[2], wind(0.0))
+        self.output = HeadingCommand(t=nav.t, heading_rad=h_des, phase=self.phase)
+        return self.output
 
     def heading_command(self, x, y, z, heading, airspeed, sink, wind_xy):
         """Desired heading (rad, ENU) for the current state; updates the phase."""

@@ -1,4 +1,4 @@
-"""`make land` / `ros2 run parafoil_sim land`: fly the default mission through the ROS node set.
+"""`make land` / `ros2 run parafoil_bringup land`: fly the default mission through the ROS node set.
 
 Starts the recorder, guidance, control and sim nodes as separate `ros2 run` processes on sim
 time (the sim owns /clock), flies to touchdown, stops them cleanly (SIGINT, then SIGTERM/SIGKILL
@@ -37,7 +37,10 @@ def _latest(runs_dir, run_id):
     os.symlink(run_id, latest)
 
 
-def fly_ros(out, seed, timeout_s, extra_sim=()):
+GUIDANCE_EXECUTABLES = {"scp": ("guidance_node", "guidance.yaml"), "em": ("em_node", "em.yaml")}
+
+
+def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp"):
     env = dict(os.environ)
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     env["ROS_DOMAIN_ID"] = str(random.Random(os.getpid() ^ int(time.time())).randint(1, 101))
@@ -51,9 +54,10 @@ def fly_ros(out, seed, timeout_s, extra_sim=()):
                                         stderr=subprocess.STDOUT, start_new_session=True), log)
 
     sim_time = ("-p", "use_sim_time:=true")
-    start("recorder", "parafoil_sim", "recorder", "-p", f"output:={os.path.join(out, 'bag')}", *sim_time)
-    start("guidance", "parafoil_guidance", "guidance_node", "--params-file",
-          os.path.join(_share("parafoil_guidance"), "config", "guidance.yaml"), *sim_time)
+    start("recorder", "parafoil_bringup", "recorder", "-p", f"output:={os.path.join(out, 'bag')}", *sim_time)
+    exe, params = GUIDANCE_EXECUTABLES[guidance]
+    start("guidance", "parafoil_guidance", exe, "--params-file",
+          os.path.join(_share("parafoil_guidance"), "config", params), *sim_time)
     start("control", "parafoil_control", "control_node", "--params-file",
           os.path.join(_share("parafoil_control"), "config", "control.yaml"), *sim_time)
     _wait_for_subscribers(env, timeout_s=20.0)
@@ -124,18 +128,20 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--runs-dir", default=os.path.join(os.environ.get("PARAFOIL_ROOT", "."), "runs"))
     ap.add_argument("--timeout", type=float, default=300.0, help="wall-time limit of the flight (s)")
+    ap.add_argument("--guidance", choices=sorted(GUIDANCE_EXECUTABLES), default="scp",
+                    help="scp (guidance_node) or em (em_node, the energy-management baseline)")
     ap.add_argument("--in-process", action="store_true", help="ROS-free closed loop instead of the node set")
     args = ap.parse_args(argv)
-    run_id = datetime.datetime.now().strftime("%Y%m%d-%H%M%S") + f"-s{args.seed}" + ("-noros" if args.in_process
-                                                                                      else "")
+    run_id = (datetime.datetime.now().strftime("%Y%m%d-%H%M%S") + f"-s{args.seed}" +
+              ("" if args.guidance == "scp" else f"-{args.guidance}") + ("-noros" if args.in_process else ""))
     out = os.path.join(args.runs_dir, run_id)
     os.makedirs(out, exist_ok=True)
     if args.in_process:
         return _land_in_process(args, out, run_id)
-    print(f"land: flying the default mission (parafoil_sim/config/sim.yaml, seed {args.seed}) through 4 ROS "
-          f"processes; logs and bag in {out}", flush=True)
+    print(f"land: flying the default mission (parafoil_sim/config/sim.yaml, seed {args.seed}, {args.guidance} "
+          f"guidance) through 4 ROS processes; logs and bag in {out}", flush=True)
     w0 = time.monotonic()
-    rc, flight_wall, codes = fly_ros(out, args.seed, args.timeout)
+    rc, flight_wall, codes = fly_ros(out, args.seed, args.timeout, guidance=args.guidance)
     from .core.bag import BagError
     from .report import report
     try:
@@ -146,7 +152,7 @@ def main(argv=None):
     bag_bytes = sum(os.path.getsize(os.path.join(out, "bag", f)) for f in os.listdir(os.path.join(out, "bag")))
     summary.update(run_id=run_id, wall_time_s=round(flight_wall, 3), total_wall_time_s=round(time.monotonic() - w0, 3),
                    real_time_factor=round(summary["flight_time_s"] / flight_wall, 2) if flight_wall > 0 else None,
-                   bag_size_bytes=bag_bytes, exit_codes=codes, seed=args.seed)
+                   bag_size_bytes=bag_bytes, exit_codes=codes, seed=args.seed, guidance=args.guidance)
     with open(os.path.join(out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
     _latest(args.runs_dir, run_id)
@@ -157,7 +163,7 @@ def main(argv=None):
           f"{summary.get('touchdown_vertical_mps', float('nan')):.2f} m/s; {summary['plans']} plans, median solve "
           f"{summary.get('solve_time_ms_median', float('nan')):.1f} ms; bag {bag_bytes / 1e6:.1f} MB")
     print(f"land: {out}/ (bag/, summary.json, report.png, *.log); runs/latest -> {run_id}; replay with "
-          f"`ros2 run parafoil_sim replay {out}/bag`")
+          f"`ros2 run parafoil_bringup replay {out}/bag`")
     print(json.dumps({k: summary.get(k) for k in ("miss_m", "heading_error_deg", "flight_time_s", "wall_time_s",
                                                    "real_time_factor", "bag_size_bytes")}))
     return 0 if ok else 1
@@ -166,7 +172,8 @@ def main(argv=None):
 def _land_in_process(args, out, run_id):
     from .core.closed_loop import run, scenario_from_sim_yaml
     from .core.plots import flight_plots
-    scn = scenario_from_sim_yaml(os.path.join(_share("parafoil_sim"), "config", "sim.yaml"), seed=args.seed)
+    scn = scenario_from_sim_yaml(os.path.join(_share("parafoil_sim"), "config", "sim.yaml"), seed=args.seed,
+                                 guidance=args.guidance)
     res = run(scn)
     flight_plots(res, os.path.join(out, "flight.png"), title=f"ROS-free closed loop, seed {args.seed}")
     summary = {k: v for k, v in res.items() if k != "trajectory"}

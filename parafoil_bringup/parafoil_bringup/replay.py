@@ -1,4 +1,4 @@
-"""`ros2 run parafoil_sim replay BAG [--rate R]`: republish a bag with its timing.
+"""`ros2 run parafoil_bringup replay BAG [--rate R]`: republish a bag with its timing.
 
 Every topic is republished with its recorded type (raw CDR, not re-serialized) and durability
 (latched topics stay latched); the recorded /clock goes out too, so nodes with use_sim_time or a

@@ -18,8 +18,7 @@ def fly(context, sim_params=None, guidance_params=None, control_params=None, bag
     between spins (tests use it to stop a node mid-flight)."""
     from parafoil_control.node import ControlNode
     from parafoil_guidance.node import GuidanceNode
-
-    from .node import SimNode
+    from parafoil_sim.node import SimNode
     # generous wall-clock timeouts: in one process a slow machine must not look like a dead node
     sim_over = overrides({"use_sim_time": False, "lockstep_timeout_s": 10.0, **(sim_params or {})})
     nodes = {"sim": SimNode(context=context, parameter_overrides=sim_over)}

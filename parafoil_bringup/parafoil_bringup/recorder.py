@@ -1,6 +1,6 @@
 """Recorder node: every topic of the run into a rosbag2-compatible MCAP bag (core/bag.py).
 
-`ros2 run parafoil_sim recorder --ros-args -p output:=runs/x/bag -p use_sim_time:=true`
+`ros2 run parafoil_bringup recorder --ros-args -p output:=runs/x/bag -p use_sim_time:=true`
 Topics are discovered every ``discovery_period_s`` (wall); subscriptions are raw (CDR bytes as
 received, nothing re-serialized) with the publishers' durability, so latched topics (wind profile,
 plans, touchdown) are caught even when they were published before the recorder started.
@@ -9,7 +9,7 @@ SIGINT/SIGTERM (or node shutdown) close the bag properly: summary, footer, metad
 import importlib
 import os
 
-from parafoil_guidance.ros_interface import declare, run_node
+from parafoil_common.ros_interface import declare, run_node
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy

@@ -1,4 +1,4 @@
-"""`ros2 run parafoil_sim report BAG [--out DIR]`: landing summary and plots from a bag alone.
+"""`ros2 run parafoil_bringup report BAG [--out DIR]`: landing summary and plots from a bag alone.
 
 Writes DIR/summary.json (miss, heading error, touchdown speeds, flight time, plan statistics)
 and DIR/report.png (ground track vs plans, altitude, brakes, SCP solve times). DIR defaults to
@@ -31,12 +31,12 @@ def decode(messages):
 
 
 def analyse(dec):
-    from parafoil_guidance.ros_interface import diagnostic_values, odometry_state, plan_from_trajectory
+    from parafoil_common.ros_interface import diagnostic_values, odometry_state, plan_from_trajectory
     odom = [odometry_state(m) for _, m in dec["/parafoil/odom"]]
     if not odom:
         raise BagError("the bag holds no /parafoil/odom messages: nothing to report")
-    t = np.array([o[0] for o in odom])
-    pos = np.array([o[1] for o in odom])
+    t = np.array([o.t for o in odom])
+    pos = np.array([o.position_m for o in odom])
     cmd = np.array([[m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, *m.position[:2]]
                     for _, m in dec["/parafoil/brake_cmd"] if len(m.position) >= 2]).reshape(-1, 3)
     plans = [p for p in (plan_from_trajectory(m) for _, m in dec["/parafoil/guidance/trajectory"]) if p is not None]

@@ -1,4 +1,4 @@
-"""Monte-Carlo campaign on the 6-DOF plant: `ros2 run parafoil_sim montecarlo --runs N ...`.
+"""Monte-Carlo campaign on the 6-DOF plant: `ros2 run parafoil_bringup montecarlo --runs N ...`.
 
 Both guidances fly the same dispersed scenarios (run k uses seed S + k for both). Writes
 DIR/summary.json ({"runs": [...], "stats": {...}}; with --guidance both, "stats" holds one block
@@ -51,7 +51,7 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=0, help="first seed; run k uses seed + k")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--campaign", default=None, help="YAML campaign file (default: built-in, see "
-                                                      "parafoil_sim/config/campaign_default.yaml)")
+                                                      "parafoil_bringup/config/campaign_default.yaml)")
     ap.add_argument("--out", default=os.path.join(os.environ.get("PARAFOIL_ROOT", "."), "runs", "campaign"))
     ap.add_argument("--no-progress", action="store_true")
     args = ap.parse_args(argv)

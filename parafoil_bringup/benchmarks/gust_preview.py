@@ -17,7 +17,7 @@ future still unknown): the gap between it and the flown miss is the estimator's 
 
 The preview is a non-causal reference, not a guidance: the gap between its miss and the flown miss is what
 knowing the future gusts would be worth, and what no causal guidance can fully close.
-Usage: python parafoil_sim/benchmarks/gust_preview.py [--runs 100] [--passes 2] [--campaign FILE]
+Usage: python parafoil_bringup/benchmarks/gust_preview.py [--runs 100] [--passes 2] [--campaign FILE]
 [--out DIR]. Prints a table, writes DIR/dispersion_cdf.png (landings and miss CDFs of the
 flown, current-gust and first preview runs), last line JSON.
 """
@@ -27,10 +27,10 @@ import os
 from multiprocessing import Pool
 
 import numpy as np
-from parafoil_guidance.core import WindProfile
-from parafoil_sim.core.campaign import load_campaign, scenario
-from parafoil_sim.core.closed_loop import known_wind, run, truth_wind
-from parafoil_sim.core.plots import campaign_plots
+from parafoil_bringup.core.campaign import load_campaign, scenario
+from parafoil_bringup.core.closed_loop import known_wind, run, truth_wind
+from parafoil_bringup.core.plots import campaign_plots
+from parafoil_common.core import WindProfile
 
 
 def preview_profile(scn, record):

@@ -1,5 +1,5 @@
 """The node set's ROS interface, in one place: topic names, message <-> core conversions, and
-declared, validated parameters. Used by the guidance, control and sim nodes (the cores stay
+declared, validated parameters, the nodes' main loop. Used by every node (the cores stay
 ROS-free).
 
 Frames (REP-103/105): world frame ``map`` = ENU with the target at the origin (x east, y north,
@@ -18,6 +18,8 @@ Topics
   /parafoil/guidance/path        nav_msgs/Path                newest plan, for display
   /parafoil/guidance/trajectory  trajectory_msgs/MultiDOFJointTrajectory  newest plan, timed reference
                                  (translation, yaw, angular.z = turn-rate feedforward)
+  /parafoil/guidance/heading_cmd geometry_msgs/PoseStamped    heading to hold (EM guidance): orientation =
+                                 the heading, position = where it was made, stamp = the odometry it answers
   /parafoil/guidance/diagnostics diagnostic_msgs/DiagnosticArray  per navigation sample processed
   /parafoil/target               geometry_msgs/PointStamped   new target (x, y in map; z ignored)
   /parafoil/control/diagnostics  diagnostic_msgs/DiagnosticArray  controller mode (track / homing ...)
@@ -26,6 +28,7 @@ import math
 
 import numpy as np
 
+from .core import HeadingCommand, NavState, ReferenceTrajectory, WindProfile
 from .core.timebase import ns_to_s, to_ns
 
 TOPIC = {
@@ -37,6 +40,7 @@ TOPIC = {
     "brake_cmd": "/parafoil/brake_cmd",
     "path": "/parafoil/guidance/path",
     "trajectory": "/parafoil/guidance/trajectory",
+    "heading_cmd": "/parafoil/guidance/heading_cmd",
     "guidance_diag": "/parafoil/guidance/diagnostics",
     "target": "/parafoil/target",
     "control_diag": "/parafoil/control/diagnostics",
@@ -115,14 +119,14 @@ def odometry_msg(t_s, position, velocity_enu, heading, yaw_rate, roll=0.0, pitch
     return m
 
 
-def odometry_state(m):
-    """(t, position ENU, velocity ENU, heading, yaw rate) from nav_msgs/Odometry."""
+def odometry_state(m) -> NavState:
+    """NavState (ENU position and velocity, heading, yaw rate) from nav_msgs/Odometry."""
     p = m.pose.pose.position
     heading = quaternion_yaw(m.pose.pose.orientation)
     c, s = math.cos(heading), math.sin(heading)
     lx, ly = m.twist.twist.linear.x, m.twist.twist.linear.y
     vel = np.array([c * lx - s * ly, s * lx + c * ly, m.twist.twist.linear.z])
-    return to_sec(m.header.stamp), np.array([p.x, p.y, p.z]), vel, heading, m.twist.twist.angular.z
+    return NavState(to_sec(m.header.stamp), np.array([p.x, p.y, p.z]), vel, heading, m.twist.twist.angular.z)
 
 
 # ---------------------------------------------------------------------------- wind profile
@@ -137,7 +141,6 @@ def wind_profile_msg(profile):
 
 
 def wind_profile_from_msg(m):
-    from .core import WindProfile
     a = np.asarray(m.data, dtype=float)
     if a.size == 0 or a.size % 3:
         raise ValueError(f"wind profile: expected rows of 3 values, got {a.size} values")
@@ -147,7 +150,7 @@ def wind_profile_from_msg(m):
 
 # ---------------------------------------------------------------------------- plans
 def plan_msgs(plan, stamp_s=None):
-    """(nav_msgs/Path, trajectory_msgs/MultiDOFJointTrajectory) of a core Plan."""
+    """(nav_msgs/Path, trajectory_msgs/MultiDOFJointTrajectory) of a ReferenceTrajectory."""
     from builtin_interfaces.msg import Duration
     from geometry_msgs.msg import PoseStamped, Transform, Twist
     from nav_msgs.msg import Path
@@ -184,8 +187,7 @@ def plan_msgs(plan, stamp_s=None):
 
 
 def plan_from_trajectory(m):
-    """A core Plan (for Plan.sample) from trajectory_msgs/MultiDOFJointTrajectory; None if unusable."""
-    from .core import Plan
+    """A ReferenceTrajectory from trajectory_msgs/MultiDOFJointTrajectory; None if unusable."""
     if not m.points:
         return None
     ns0 = _msg_ns(m.header.stamp)
@@ -202,7 +204,25 @@ def plan_from_trajectory(m):
     arrays = (t, x, y, z, heading, rate)
     if not all(np.all(np.isfinite(a)) for a in arrays):
         return None
-    return Plan(t=t, x=x, y=y, z=z, heading=heading, turn_rate=rate[:-1], airspeed=air, status="from_msg")
+    return ReferenceTrajectory(t=t, x=x, y=y, z=z, heading=heading, turn_rate=rate[:-1], airspeed=air)
+
+
+def heading_command_msg(cmd: HeadingCommand, position):
+    """geometry_msgs/PoseStamped of a HeadingCommand (orientation = heading, at the given position)."""
+    from geometry_msgs.msg import PoseStamped
+    m = PoseStamped()
+    m.header.stamp, m.header.frame_id = to_stamp(cmd.t), WORLD_FRAME
+    m.pose.position.x, m.pose.position.y, m.pose.position.z = (float(v) for v in position)
+    m.pose.orientation = yaw_quaternion(float(cmd.heading_rad))
+    return m
+
+
+def heading_command_from_msg(m):
+    """HeadingCommand from geometry_msgs/PoseStamped; None if the heading is not finite."""
+    heading = quaternion_yaw(m.pose.orientation)
+    if not math.isfinite(heading):
+        return None
+    return HeadingCommand(t=to_sec(m.header.stamp), heading_rad=heading)
 
 
 # ---------------------------------------------------------------------------- diagnostics

@@ -4,8 +4,8 @@ import re
 
 import pytest
 import yaml
-from parafoil_sim.core.bag import BagError, message_definition, read_bag
-from parafoil_sim.core.campaign import DEFAULT_CAMPAIGN, CampaignError, load_campaign, scenario
+from parafoil_bringup.core.bag import BagError, message_definition, read_bag
+from parafoil_bringup.core.campaign import DEFAULT_CAMPAIGN, CampaignError, load_campaign, scenario
 
 CONFIG = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "config")
 
@@ -31,7 +31,7 @@ def test_full_definitions_match_rosbags_typestore(type_name):
     ours = sections(message_definition(type_name))
     theirs = sections(ref)
     assert ours.keys() == theirs.keys()
-    from parafoil_sim.core.bag import BUILTIN
+    from parafoil_bringup.core.bag import BUILTIN
 
     def qualified(section, line):
         # the .msg files (and rosbag2) name same-package types unqualified; rosbags qualifies them

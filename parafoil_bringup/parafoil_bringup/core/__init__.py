@@ -1,0 +1,1 @@
+"""ROS-free composition core: closed loop, campaigns, plots, bag files."""

@@ -1,0 +1,106 @@
+"""ROS-free closed loop: truth plant + a guidance (SCP replanning or EM baseline) + tracking control.
+
+One function, ``run(scenario)``, used by the Monte-Carlo campaign, the tests and as the reference
+for the ROS node set. Both guidances sit behind one interface (``step(nav, wind)``, ``output``,
+``landing_heading``) and the controller follows whatever they output. Never emits a NaN command:
+every command is checked; bad navigation samples are skipped by the guidance and held over by
+the controller.
+"""
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from parafoil_common.core import NavState, WindProfile, landing_errors
+from parafoil_control.core import ControllerGains, TrackingController
+from parafoil_guidance.core import make_guidance
+from parafoil_sim.core.scenario import (
+    SIM_PARAMETERS,
+    FlightConditions,
+    build_sim,
+    known_wind,
+    landing_state,
+    truth_wind,
+)
+
+__all__ = ["Scenario", "known_wind", "run", "scenario_from_sim_yaml", "truth_wind"]
+
+
+@dataclass
+class Scenario(FlightConditions):
+    """One flight: the drop's conditions plus the guidance and control that fly it."""
+
+    guidance: str = "scp"             # scp | em
+    control_rate_hz: float = 10.0
+    inject_nan_at_s: float | None = None    # test hook: one NaN navigation sample at this time
+    record_every_s: float = 1.0
+    max_time_s: float = 1500.0
+    replan: dict = field(default_factory=dict)            # ReplanSettings overrides
+    gains: dict = field(default_factory=dict)             # ControllerGains overrides
+    wind_estimator: dict = field(default_factory=dict)    # WindEstimatorSettings overrides
+
+
+def scenario_from_sim_yaml(path, **overrides):
+    """The Scenario a sim_node parameter file describes (so the ROS-free runner flies the same)."""
+    import yaml
+    params = yaml.safe_load(open(path))["parafoil_sim"]["ros__parameters"]
+    kw = {field: params[name] for name, field in SIM_PARAMETERS.items() if name in params}
+    kw.update(overrides)
+    return Scenario(**kw)
+
+
+def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) -> dict:
+    """Fly one scenario to touchdown. observer(t, nav, guidance, sim), if given, is called at
+    every control step after guidance (diagnostics such as benchmarks/miss_budget.py).
+    guidance_wind replaces the wind the guidance knows (studies such as benchmarks/gust_preview.py);
+    the landing heading stays the one of the scenario's known wind."""
+    wall0 = time.perf_counter()
+    truth = truth_wind(scn)
+    wind = known_wind(scn, truth)
+    sim = build_sim(scn, truth)
+    ctrl = TrackingController(ControllerGains(**scn.gains))
+    guidance = make_guidance(scn.guidance, replan=scn.replan, wind_estimator=scn.wind_estimator)
+    psi_f = guidance.landing_heading(wind)
+    if guidance_wind is not None:
+        wind = guidance_wind
+        if scn.guidance == "scp":
+            guidance.s.target_heading_rad = psi_f
+    dt = 1.0 / scn.control_rate_hz
+    nav = sim.nav()
+    flags, rec = set(), []
+    next_rec = 0.0
+    nan_injected = False
+    while sim.touchdown is None and sim.t < scn.max_time_s:
+        used = nav
+        if scn.inject_nan_at_s is not None and not nan_injected and nav.t >= scn.inject_nan_at_s:
+            used = NavState(nav.t, np.full(3, np.nan), np.full(3, np.inf), float("nan"), nav.yaw_rate_rps)
+            nan_injected = True
+            flags.add("nan_nav_injected")
+        new = guidance.step(used, wind)
+        if getattr(new, "status", "") == "solver_failure":
+            flags.add("solver_failure")
+        cmd = ctrl.follow(used, guidance.output)
+        if observer is not None:
+            observer(nav.t, nav, guidance, sim)
+        if not (math.isfinite(cmd.left) and math.isfinite(cmd.right)):  # pragma: no cover - guarded
+            raise AssertionError("NaN brake command")
+        if sim.t >= next_rec:
+            tr = sim.truth()
+            out = guidance.output
+            ref = out.sample(sim.t) if hasattr(out, "sample") else (np.nan, np.nan)
+            rec.append([sim.t, *tr["position_m"], tr["heading_rad"], cmd.left, cmd.right, ref[0], ref[1]])
+            next_rec += scn.record_every_s
+        nav = sim.step(cmd.left, cmd.right, dt)
+    pos, vel, head, touched = landing_state(sim)
+    if not touched:
+        flags.add("timeout")
+    hist = guidance.history
+    return {
+        "seed": scn.seed, "guidance": scn.guidance, **landing_errors(pos, vel, head, psi_f),
+        "touchdown_x_m": float(pos[0]), "touchdown_y_m": float(pos[1]),
+        "flight_time_s": float(sim.t), "wall_time_s": time.perf_counter() - wall0,
+        "scp_iterations_max": int(max((h[1] for h in hist), default=0)),
+        "solve_time_ms_median": float(np.median([h[2] for h in hist]) * 1e3) if hist else 0.0,
+        "replans": len(hist), "turn_gain_identified": ctrl.map.k,
+        "flags": sorted(flags), "trajectory": rec,
+    }

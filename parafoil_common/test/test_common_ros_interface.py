@@ -1,0 +1,62 @@
+"""Message conversions and the node main loop shared by every node."""
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("nav_msgs.msg")
+
+
+def test_odometry_round_trip_enu():
+    from parafoil_common.ros_interface import odometry_msg, odometry_state
+    m = odometry_msg(12.5, (1.0, -2.0, 300.0), (3.0, 4.0, -2.5), 2.5, -0.1, roll=0.2, pitch=0.1)
+    nav = odometry_state(m)
+    assert nav.t == pytest.approx(12.5) and nav.heading_rad == pytest.approx(2.5)
+    assert nav.yaw_rate_rps == pytest.approx(-0.1)
+    np.testing.assert_allclose(nav.position_m, (1.0, -2.0, 300.0))
+    np.testing.assert_allclose(nav.velocity_mps, (3.0, 4.0, -2.5), atol=1e-12)
+    assert (m.header.frame_id, m.child_frame_id) == ("map", "base_link")
+
+
+def test_heading_command_round_trip():
+    from parafoil_common.core import HeadingCommand
+    from parafoil_common.ros_interface import heading_command_from_msg, heading_command_msg
+    for h in np.linspace(-3.1, 3.1, 25):
+        back = heading_command_from_msg(heading_command_msg(HeadingCommand(t=4.2, heading_rad=float(h)), (1, 2, 3)))
+        assert back.t == pytest.approx(4.2, abs=1e-9)
+        assert math.remainder(back.heading_rad - h, 2 * math.pi) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_unusable_trajectory_is_refused():
+    from parafoil_common.ros_interface import plan_from_trajectory
+    from trajectory_msgs.msg import MultiDOFJointTrajectory
+    assert plan_from_trajectory(MultiDOFJointTrajectory()) is None
+
+
+def test_a_second_stop_signal_does_not_interrupt_the_close(tmp_path):
+    """A launcher signals the process group and `ros2 run` forwards the signal too: the node gets
+    SIGINT twice. The second one, arriving while close() writes the log, must not cut it short."""
+    import subprocess
+    import sys
+    import textwrap
+    marker = tmp_path / "closed"
+    script = textwrap.dedent(f"""
+        import os, signal, time
+        import rclpy.node
+        from parafoil_common.ros_interface import run_node
+
+        class N(rclpy.node.Node):
+            def __init__(self):
+                super().__init__("close_probe")
+                self.create_timer(0.05, lambda: os.kill(os.getpid(), signal.SIGINT))
+
+            def close(self):
+                os.kill(os.getpid(), signal.SIGINT)   # the second signal, mid-close
+                time.sleep(0.2)
+                open({str(marker)!r}, "w").write("ok")
+
+        raise SystemExit(run_node(N, name="probe"))
+    """)
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert marker.read_text() == "ok"
