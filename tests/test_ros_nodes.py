@@ -72,6 +72,21 @@ def test_landing_through_ros_matches_ros_free_runner_and_records(ros_context, tm
     assert os.path.getsize(os.path.join(out, "report.png")) > 10000
 
 
+def test_em_guidance_through_ros_matches_ros_free_runner(ros_context):
+    """The EM baseline as a node (em_node's class) flies the ROS-free runner's flight."""
+    import yaml
+    from parafoil_bringup.compose import fly
+    from parafoil_bringup.core.closed_loop import run, scenario_from_sim_yaml
+    params = yaml.safe_load(open(SIM_YAML))["parafoil_sim"]["ros__parameters"]
+    params = {k: v for k, v in params.items() if k not in ("exit_on_touchdown", "lockstep_timeout_s")}
+    params.update(seed=3, initial_z_m=250.0)
+    res = fly(ros_context, sim_params=params, guidance="em", timeout_wall_s=240.0)
+    assert res is not None, "no touchdown within the wall-time limit"
+    ref = run(scenario_from_sim_yaml(SIM_YAML, seed=3, z_m=250.0, guidance="em"))
+    assert math.hypot(res["x_m"] - ref["touchdown_x_m"], res["y_m"] - ref["touchdown_y_m"]) <= 1.0
+    assert res["held_steps"] == 0
+
+
 def test_guidance_stopped_mid_flight_controller_flies_last_plan_then_homes(ros_context):
     from parafoil_bringup.compose import fly
     modes = []

@@ -13,9 +13,10 @@ def overrides(d):
 
 
 def fly(context, sim_params=None, guidance_params=None, control_params=None, bag_dir=None,
-        timeout_wall_s=300.0, on_step=None, with_guidance=True):
+        timeout_wall_s=300.0, on_step=None, with_guidance=True, guidance="scp"):
     """Fly one mission to touchdown on sim time in one executor. on_step(nodes, executor) is called
-    between spins (tests use it to stop a node mid-flight)."""
+    between spins (tests use it to stop a node mid-flight). guidance: scp (guidance_node) or em
+    (em_node)."""
     from parafoil_control.node import ControlNode
     from parafoil_guidance.node import GuidanceNode
     from parafoil_sim.node import SimNode
@@ -23,7 +24,7 @@ def fly(context, sim_params=None, guidance_params=None, control_params=None, bag
     sim_over = overrides({"use_sim_time": False, "lockstep_timeout_s": 10.0, **(sim_params or {})})
     nodes = {"sim": SimNode(context=context, parameter_overrides=sim_over)}
     if with_guidance:
-        nodes["guidance"] = GuidanceNode(context=context, parameter_overrides=overrides(
+        nodes["guidance"] = GuidanceNode(context=context, kind=guidance, parameter_overrides=overrides(
             {"use_sim_time": True, **(guidance_params or {})}))
     nodes["control"] = ControlNode(context=context, parameter_overrides=overrides(
         {"use_sim_time": True, "sync_timeout_s": 5.0, **(control_params or {})}))
