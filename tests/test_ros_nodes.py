@@ -125,22 +125,10 @@ def test_wrong_parameter_rejected_at_start(pkg, exe, arg, msg):
     assert "Traceback" not in err
 
 
-def test_param_files_load_and_match_core_defaults():
-    import yaml
-    from parafoil_control.core import ControllerGains
-    from parafoil_guidance.core import ReplanSettings
-    g = yaml.safe_load(open(os.path.join(ROOT, "parafoil_guidance/config/guidance.yaml")))["parafoil_guidance"]
-    c = yaml.safe_load(open(os.path.join(ROOT, "parafoil_control/config/control.yaml")))["parafoil_control"]
-    gp, cp = g["ros__parameters"], c["ros__parameters"]
-    d, k = ReplanSettings(), ControllerGains()
-    assert (gp["replan_period_s"], gp["nodes"], gp["time_margin"], gp["heading_weight"]) == (
-        d.period_s, d.nodes, d.time_margin, d.heading_weight)
-    assert all(cp[f] == getattr(k, f) for f in ("k_heading", "k_cross", "ds_trim", "flare_altitude_m"))
-
-
 @pytest.mark.parametrize("module,cls,param_file", [
     ("parafoil_sim.node", "SimNode", "parafoil_sim/config/sim.yaml"),
     ("parafoil_guidance.node", "GuidanceNode", "parafoil_guidance/config/guidance.yaml"),
+    ("parafoil_guidance.node", "EmNode", "parafoil_guidance/config/em.yaml"),
     ("parafoil_control.node", "ControlNode", "parafoil_control/config/control.yaml"),
 ])
 def test_node_defaults_equal_their_param_file(ros_context, module, cls, param_file):
@@ -153,6 +141,8 @@ def test_node_defaults_equal_their_param_file(ros_context, module, cls, param_fi
     (params,) = [v["ros__parameters"] for v in doc.values()]
     node = getattr(importlib.import_module(module), cls)(context=ros_context)
     try:
+        declared = set(node._parafoil_settings)   # every parameter declared from a settings dataclass
+        assert declared == set(params), (declared ^ set(params))   # the file lists every parameter
         for name, value in params.items():
             got = node.get_parameter(name).value
             if isinstance(value, float) and math.isnan(value):
@@ -162,6 +152,30 @@ def test_node_defaults_equal_their_param_file(ros_context, module, cls, param_fi
     finally:
         if hasattr(node, "close"):
             node.close()
+        node.destroy_node()
+
+
+def test_in_flight_parameters_take_effect_and_the_others_are_read_only(ros_context):
+    """`ros2 param set` on a target or weight changes what the running guidance uses; on a
+    structural parameter it is refused, never reported as done and ignored."""
+    from parafoil_guidance.node import GuidanceNode
+    from rclpy.parameter import Parameter
+    node = GuidanceNode(context=ros_context)
+    try:
+        r = node.set_parameters([Parameter("target_x_m", value=25.0), Parameter("heading_weight", value=50.0)])
+        assert all(x.successful for x in r)
+        assert node.guidance.s.target_x_m == 25.0 and node.guidance.s.heading_weight == 50.0
+        assert node.guidance.t_last == -math.inf          # a new target replans at the next sample
+        for p in (Parameter("nodes", value=20), Parameter("replan_period_s", value=1.0)):
+            (res,) = node.set_parameters([p])
+            assert not res.successful and "read-only" in res.reason
+        assert node.guidance.s.nodes == 40
+        (res,) = node.set_parameters([Parameter("miss_weight", value=-1.0)])   # outside its range
+        assert not res.successful and node.guidance.s.miss_weight == 100.0
+        (res,) = node.set_parameters([Parameter("target_heading_rad", value=float("nan"))])
+        assert res.successful and node.guidance.s.target_heading_rad is None   # NaN = into the wind
+    finally:
+        node.close()
         node.destroy_node()
 
 

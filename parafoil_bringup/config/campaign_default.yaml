@@ -1,4 +1,4 @@
-# Default Monte-Carlo campaign (the built-in default of parafoil_sim/core/campaign.py, spelled out).
+# Default Monte-Carlo campaign: the defaults of every campaign (core/campaign.py reads this file).
 # [low, high] = uniform; a single number = fixed. Angles in degrees, ENU, target at the origin.
 vehicle: snowflake                 # Yakimenko 2015 Table 5.3 (REFERENCE_NOTES.md)
 mass_factor: [0.9, 1.1]            # payload mass dispersion; speeds scale with sqrt(wing loading)

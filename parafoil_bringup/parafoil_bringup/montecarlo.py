@@ -50,8 +50,8 @@ def main(argv=None):
     ap.add_argument("--guidance", choices=("scp", "em", "both"), default="both")
     ap.add_argument("--seed", type=int, default=0, help="first seed; run k uses seed + k")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--campaign", default=None, help="YAML campaign file (default: built-in, see "
-                                                      "parafoil_bringup/config/campaign_default.yaml)")
+    ap.add_argument("--campaign", default=None, help="YAML campaign file: what it changes from "
+                                                      "parafoil_bringup/config/campaign_default.yaml")
     ap.add_argument("--out", default=os.path.join(os.environ.get("PARAFOIL_ROOT", "."), "runs", "campaign"))
     ap.add_argument("--no-progress", action="store_true")
     args = ap.parse_args(argv)
@@ -106,7 +106,7 @@ def main(argv=None):
     campaign_plots(by_g, args.out)
     for g in guidances:
         s = stats[g]
-        print(f"montecarlo: {g}: median miss {s['median_miss_m']:.1f} m, CEP50 {s['cep50_m']:.1f} m, p95 "
+        print(f"montecarlo: {g}: median miss (CEP50) {s['median_miss_m']:.1f} m, p95 "
               f"{s['p95_miss_m']:.1f} m, max {s['max_miss_m']:.1f} m, median heading error "
               f"{s['median_heading_error_deg']:.1f} deg, flagged {s['runs_with_flags']}, crashed {s['crashed_runs']}",
               file=sys.stderr)
@@ -114,7 +114,7 @@ def main(argv=None):
           f"dispersion_cdf.png trajectories.png", file=sys.stderr)
     flat = {"wall_time_s": round(wall, 1)}
     for g in guidances:
-        for k in ("median_miss_m", "cep50_m", "p95_miss_m", "max_miss_m", "median_heading_error_deg"):
+        for k in ("median_miss_m", "p95_miss_m", "max_miss_m", "median_heading_error_deg"):
             flat[f"{g}_{k}"] = round(stats[g][k], 2)
     if "em_over_scp_median_miss" in stats:
         flat["em_over_scp_median_miss"] = round(stats["em_over_scp_median_miss"], 2)

@@ -8,13 +8,21 @@ SIGINT/SIGTERM (or node shutdown) close the bag properly: summary, footer, metad
 """
 import importlib
 import os
+from dataclasses import dataclass
 
-from parafoil_common.ros_interface import declare, run_node
+from parafoil_common.core.settings import setting
+from parafoil_common.ros_interface import declare_settings, run_node
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from .core.bag import BagWriter
+
+
+@dataclass
+class RecorderSettings:
+    output: str = setting("bag", "bag directory to create (must not exist or be empty)")
+    discovery_period_s: float = setting(0.2, "topic discovery period (wall s)", 0.01, 10.0)
 
 
 def message_class(type_name):
@@ -25,8 +33,8 @@ def message_class(type_name):
 class RecorderNode(Node):
     def __init__(self, context=None, parameter_overrides=None):
         super().__init__("parafoil_recorder", context=context, parameter_overrides=parameter_overrides or [])
-        out = declare(self, "output", "bag", "bag directory to create (must not exist or be empty)")
-        period = declare(self, "discovery_period_s", 0.2, "topic discovery period (wall s)", 0.01, 10.0)
+        st = declare_settings(self, RecorderSettings)
+        out, period = st.output, st.discovery_period_s
         self.writer = BagWriter(os.path.abspath(out))
         self.subs = {}
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)

@@ -5,7 +5,7 @@ import re
 import pytest
 import yaml
 from parafoil_bringup.core.bag import BagError, message_definition, read_bag
-from parafoil_bringup.core.campaign import DEFAULT_CAMPAIGN, CampaignError, load_campaign, scenario
+from parafoil_bringup.core.campaign import CampaignError, load_campaign, scenario
 
 CONFIG = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "config")
 
@@ -54,10 +54,14 @@ def test_missing_bag_is_a_clear_error(tmp_path):
         read_bag(str(tmp_path / "empty"))
 
 
-def test_default_campaign_file_is_the_built_in_default():
+def test_default_campaign_file_is_the_default():
+    """The defaults are campaign_default.yaml itself (no copy in the code); other files list changes."""
     data = yaml.safe_load(open(os.path.join(CONFIG, "campaign_default.yaml")))
-    assert load_campaign(os.path.join(CONFIG, "campaign_default.yaml")) == load_campaign()
-    assert set(data) == set(DEFAULT_CAMPAIGN)
+    cfg = load_campaign()
+    assert load_campaign(os.path.join(CONFIG, "campaign_default.yaml")) == cfg and set(cfg) == set(data)
+    for k, v in data.items():
+        assert cfg[k] == ([float(v), float(v)] if isinstance(v, (int, float)) else v), k
+    assert load_campaign(os.path.join(CONFIG, "campaign_calm.yaml")) == dict(cfg, turbulence="none")
     fe = load_campaign(os.path.join(CONFIG, "campaign_forecast_error.yaml"))
     assert fe["forecast_bias_mps"] == [1.0, 1.0] and fe["forecast_random_mps"] == [0.5, 0.5]
 
@@ -67,6 +71,8 @@ def test_default_campaign_file_is_the_built_in_default():
                                      ({"turbulence": "hurricane"}, "turbulence"),
                                      ({"nonsense": 1}, "unknown campaign keys"),
                                      ({"replan": {"period": 1.0}}, "unknown ReplanSettings fields"),
+                                     ({"replan": {"nodes": 1}}, "out of range"),
+                                     ({"gains": {"k_heading": "fast"}}, "must be float"),
                                      ({"wind_estimator": {"tau": 9.0}}, "unknown WindEstimatorSettings fields")])
 def test_campaign_validation(bad, msg):
     with pytest.raises(CampaignError, match=msg):

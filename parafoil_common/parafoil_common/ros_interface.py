@@ -29,6 +29,7 @@ import math
 import numpy as np
 
 from .core import HeadingCommand, NavState, ReferenceTrajectory, WindProfile
+from .core.settings import NONE_AS_NAN, SettingsError, check_value, described_fields
 from .core.timebase import ns_to_s, to_ns
 
 TOPIC = {
@@ -248,32 +249,73 @@ class ParameterError(ValueError):
     """A parameter value was rejected at start."""
 
 
-def declare(node, name, default, description, low=None, high=None, choices=None, allow_nan=False):
-    """Declare a parameter with a description and range; check the (possibly overridden) value."""
+def declare_settings(node, cls, names=None, prefix="", only=None, on_change=None):
+    """Declare one ROS parameter per described field of a settings dataclass (core.settings) and
+    return the settings object built from the declared (possibly overridden) values.
+
+    names: field -> parameter name (default: prefix + field name); only: the fields to declare.
+    Fields marked in_flight take effect on ``ros2 param set``: an on-set callback checks the value
+    with the same rule as at start and writes it into the returned (live) object, then calls
+    on_change(field_name). All other parameters are declared read-only, so a set is refused
+    instead of reported as done and ignored."""
     from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-    desc = ParameterDescriptor(description=description)
-    if low is not None and high is not None and not isinstance(default, bool):
-        if isinstance(default, int):
-            desc.integer_range = [IntegerRange(from_value=int(low), to_value=int(high), step=0)]
-        elif isinstance(default, float):
-            desc.floating_point_range = [FloatingPointRange(from_value=float(low), to_value=float(high), step=0.0)]
-    if choices:
-        desc.additional_constraints = f"one of {list(choices)}"
-    try:
-        value = node.declare_parameter(name, default, desc).value
-    except Exception as e:  # rclpy raises InvalidParameterValueException / InvalidParameterTypeException
-        raise ParameterError(f"parameter '{name}': {e}") from e
-    if isinstance(default, float) and isinstance(value, int) and not isinstance(value, bool):
-        value = float(value)
-    if type(value) is not type(default):
-        raise ParameterError(f"parameter '{name}' must be {type(default).__name__} (got {value!r})")
-    if isinstance(value, float) and not math.isfinite(value) and not (allow_nan and math.isnan(value)):
-        raise ParameterError(f"parameter '{name}' must be finite (got {value})")
-    if low is not None and not isinstance(value, (bool, str)) and not (low <= value <= high):
-        raise ParameterError(f"parameter '{name}' = {value} is out of range [{low}, {high}]")
-    if choices and value not in choices:
-        raise ParameterError(f"parameter '{name}' = {value!r} is not one of {list(choices)}")
-    return value
+    values, declared = {}, {}
+    defaults = cls()
+    for f in described_fields(cls):
+        if only is not None and f.name not in only:
+            continue
+        pname = (names or {}).get(f.name, prefix + f.name)
+        meta = f.metadata
+        default = getattr(defaults, f.name)
+        if default is None and meta.get(NONE_AS_NAN):
+            default = float("nan")
+        desc = ParameterDescriptor(description=meta["description"], read_only=not meta["in_flight"])
+        low, high = meta.get("low"), meta.get("high")
+        if low is not None and not meta.get("allow_nan") and not isinstance(default, bool):
+            if isinstance(default, int):
+                desc.integer_range = [IntegerRange(from_value=int(low), to_value=int(high), step=0)]
+            elif isinstance(default, float):
+                desc.floating_point_range = [FloatingPointRange(from_value=float(low), to_value=float(high),
+                                                                step=0.0)]
+        if meta.get("choices"):
+            desc.additional_constraints = f"one of {list(meta['choices'])}"
+        try:
+            value = node.declare_parameter(pname, default, desc).value
+        except Exception as e:  # rclpy raises InvalidParameterValueException / InvalidParameterTypeException
+            raise ParameterError(f"parameter '{pname}': {e}") from e
+        try:
+            values[f.name] = check_value(f, value, pname)
+        except SettingsError as e:
+            raise ParameterError(str(e)) from e
+        declared[pname] = f
+    obj = cls(**values)
+    live = getattr(node, "_parafoil_settings", None)
+    if live is None:
+        live = node._parafoil_settings = {}
+        node.add_on_set_parameters_callback(lambda params: _apply_settings(node, params))
+    for pname, f in declared.items():
+        live[pname] = (obj, f, on_change)
+    return obj
+
+
+def _apply_settings(node, params):
+    from rcl_interfaces.msg import SetParametersResult
+    updates = []
+    for p in params:
+        entry = node._parafoil_settings.get(p.name)
+        if entry is None:
+            continue
+        obj, f, hook = entry
+        try:
+            updates.append((obj, f, hook, check_value(f, p.value, p.name)))
+        except SettingsError as e:
+            return SetParametersResult(successful=False, reason=str(e))
+    for obj, f, hook, value in updates:
+        setattr(obj, f.name, value)
+        node.get_logger().info(f"parameter {f.name} set to {value!r} in flight")
+        if hook is not None:
+            hook(f.name)
+    return SetParametersResult(successful=True)
 
 
 def _ignore_stop_signals():

@@ -13,12 +13,14 @@ guidance to acknowledge that sample, so it always uses the plan made from it.
 """
 import math
 import time
+from dataclasses import dataclass
 
 from parafoil_common.core import TIME_TOLERANCE_S, HeadingCommand
+from parafoil_common.core.settings import setting
 from parafoil_common.ros_interface import (
     BRAKE_NAMES,
     TOPIC,
-    declare,
+    declare_settings,
     diagnostic_array,
     diagnostic_values,
     heading_command_from_msg,
@@ -36,35 +38,28 @@ from rclpy.node import Node
 from .core import ControllerGains, TrackingController
 
 
-def declare_gains(node):
-    d = ControllerGains()
-    return ControllerGains(
-        k_heading=declare(node, "k_heading", d.k_heading, "turn rate per rad of heading error (1/s)", 0.0, 10.0),
-        k_cross=declare(node, "k_cross", d.k_cross, "turn rate per m of cross-track error", 0.0, 1.0),
-        cross_sat_m=declare(node, "cross_sat_m", d.cross_sat_m, "cross-track error clip (m)", 0.1, 1000.0),
-        max_turn_rate_rps=declare(node, "max_turn_rate_rps", d.max_turn_rate_rps, "turn-rate authority", 0.01, 3.0),
-        k_along=declare(node, "k_along", d.k_along, "symmetric brake per m ahead", 0.0, 1.0),
-        k_along_i=declare(node, "k_along_i", d.k_along_i, "integral gain", 0.0, 1.0),
-        ds_trim=declare(node, "ds_trim", d.ds_trim, "nominal symmetric brake", 0.0, 1.0),
-        ds_max=declare(node, "ds_max", d.ds_max, "max symmetric brake while tracking", 0.0, 1.0),
-        flare_altitude_m=declare(node, "flare_altitude_m", d.flare_altitude_m, "flare below (m)", 0.0, 100.0),
-        flare_brake=declare(node, "flare_brake", d.flare_brake, "flare symmetric brake", 0.0, 1.0),
-    )
+@dataclass
+class ControlNodeSettings:
+    """The control node's target and fallbacks (the control law: core.ControllerGains)."""
+
+    target_x_m: float = setting(0.0, "target east for homing (m, map)", -1e5, 1e5, in_flight=True)
+    target_y_m: float = setting(0.0, "target north for homing (m, map)", -1e5, 1e5, in_flight=True)
+    guidance_timeout_s: float = setting(3.0, "guidance silent this long = lost (sim s)", 0.1, 600.0)
+    stale_after_s: float = setting(20.0, "fly a lost guidance's last output this long, then home (sim s)",
+                                   0.0, 3600.0)
+    sync_with_guidance: bool = setting(True, "wait for the guidance's acknowledgement of each sample (lockstep)")
+    sync_timeout_s: float = setting(0.5, "max wall wait for that acknowledgement (s)", 0.0, 10.0)
 
 
 class ControlNode(Node):
     def __init__(self, context=None, parameter_overrides=None):
         super().__init__("parafoil_control", context=context, parameter_overrides=parameter_overrides or [])
-        self.ctrl = TrackingController(declare_gains(self))
-        self.target = [declare(self, "target_x_m", 0.0, "target east (m)", -1e5, 1e5),
-                       declare(self, "target_y_m", 0.0, "target north (m)", -1e5, 1e5)]
-        self.guidance_timeout_s = declare(self, "guidance_timeout_s", 3.0, "guidance silent this long = lost "
-                                          "(sim s)", 0.1, 600.0)
-        self.stale_after_s = declare(self, "stale_after_s", 20.0, "fly a lost guidance's last plan this long "
-                                     "(sim s)", 0.0, 3600.0)
-        self.sync = declare(self, "sync_with_guidance", True, "wait for the guidance's acknowledgement of "
-                            "each sample (lockstep)")
-        self.sync_timeout_s = declare(self, "sync_timeout_s", 0.5, "max wall wait for that (s)", 0.0, 10.0)
+        self.ctrl = TrackingController(declare_settings(self, ControllerGains))   # gains: live, settable in flight
+        self.settings = declare_settings(self, ControlNodeSettings, on_change=self._on_target_param)
+        st = self.settings
+        self.target = [st.target_x_m, st.target_y_m]
+        self.guidance_timeout_s, self.stale_after_s = st.guidance_timeout_s, st.stale_after_s
+        self.sync, self.sync_timeout_s = st.sync_with_guidance, st.sync_timeout_s
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import PointStamped, PoseStamped
         from nav_msgs.msg import Odometry
@@ -92,6 +87,9 @@ class ControlNode(Node):
         self.steps = 0
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.01, self._sync_watchdog, clock=self._steady)
+
+    def _on_target_param(self, name):
+        self.target = [self.settings.target_x_m, self.settings.target_y_m]
 
     def _on_target(self, msg):
         if math.isfinite(msg.point.x) and math.isfinite(msg.point.y):

@@ -1,24 +1,32 @@
-# parafoil_guidance node parameters (defaults of core.ReplanSettings / ScpSettings).
+# guidance_node parameters (SCP guidance): core.ReplanSettings, core.ScpSettings, node.GuidanceNodeSettings.
+# Every value is its settings dataclass default (the one home of defaults; tests/test_settings.py checks).
 parafoil_guidance:
   ros__parameters:
-    target_x_m: 0.0
-    target_y_m: 0.0
-    target_heading_rad: .nan      # NaN = land into the surface wind
-    nodes: 40                     # the paper: ~40 nodes are enough
-    replan_period_s: 2.0
-    replan_deviation_m: 12.0
-    min_replan_altitude_m: 5.0
-    max_turn_rate_rps: 0.25
-    final_approach_s: 4.0
-    final_approach_turn_rate_rps: 0.1
-    miss_weight: 100.0
-    heading_weight: 1000.0
-    time_margin: 0.2
-    time_margin_floor_s: 8.0      # no energy margin on the last 8 s
-    margin_gust_floor_mps: 0.4    # margin scaled by (gust RMS - 0.4) / (0.8 - 0.4), clipped to [0, 1]
-    margin_gust_reference_mps: 0.8
-    turn_accel_weight: 0.0        # > 0: penalise turn acceleration, plans start from the current turn
-    estimate_gust: true           # plan with the in-flight gust estimate (decaying over the plan)
-    estimate_wind_bias: false     # true: correct the known wind by the in-flight forecast-error estimate
-    scp_max_iterations: 35        # the paper: < 35 iterations
-    scp_time_budget_s: 1.0
+    # ReplanSettings
+    replan_period_s: 2.0  # replan period (s)
+    replan_deviation_m: 12.0  # replan when this far off the reference (m)
+    min_replan_altitude_m: 5.0  # below this, keep tracking the last plan (m)
+    max_turn_rate_rps: 0.25  # planning turn-rate bound; below the vehicle's authority, which leaves the controller room for feedback (rad/s)
+    nodes: 40  # SCP nodes N (the paper: about 40 suffice)
+    warm_max_iterations: 12  # a warm replan stops after this many SCP iterations; the next replan continues from it (real-time iteration)
+    final_approach_s: 4.0  # final approach: the last this-many seconds of a plan fly at the lower turn-rate bound below, so plans line up into the wind (s)
+    final_approach_turn_rate_rps: 0.1  # turn-rate bound on the final approach (rad/s)
+    filter_tau_s: 3.0  # low-pass time constant of the measured airspeed and sink rate (s)
+    target_x_m: 0.0  # target east (m, map) [settable in flight]
+    target_y_m: 0.0  # target north (m, map) [settable in flight]
+    target_heading_rad: .nan  # landing heading (ENU rad); NaN = into the surface wind [settable in flight]
+    fallback_heading_rad: 0.0  # landing heading in calm air when target_heading_rad is NaN (rad)
+    miss_weight: 100.0  # SCP cost per m of terminal miss (Weights.miss) [settable in flight]
+    heading_weight: 1000.0  # SCP cost per unit of ||u_N/v_N - e_f||, about per rad of final heading error (Weights.heading) [settable in flight]
+    turn_accel_weight: 0.0  # SCP weight of the integrated turn acceleration; > 0 starts plans from the turn being flown (0 = the paper's cost)
+    time_margin: 0.2  # energy margin: plans use this fraction less than the time left, so a headwind gust stays recoverable
+    margin_gust_reference_mps: 0.8  # estimated gust RMS at which the full margin is kept; NaN = always the full margin (m/s)
+    margin_gust_floor_mps: 0.4  # estimated gust RMS below which no margin is kept: what the estimator reports in still air (m/s)
+    time_margin_floor_s: 8.0  # no energy margin on the last this-many seconds, where a surplus can no longer be spent (s)
+    estimate_gust: true  # plan with the in-flight gust estimate, decaying over the plan, and the filter's airspeed
+    estimate_wind_bias: false  # plan with the in-flight estimate of the forecast error (the estimator's slow average), held constant over altitude
+    # ScpSettings
+    scp_max_iterations: 35  # SCP iteration cap (the paper: < 35)
+    scp_time_budget_s: 1.0  # SCP wall-time budget (s): the best feasible iterate is returned
+    # GuidanceNodeSettings
+    wind_wait_s: 1.0  # wall time to wait for the wind profile on a sample (s)

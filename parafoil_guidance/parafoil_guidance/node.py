@@ -12,11 +12,13 @@ controller uses it to act on the newest plan in lockstep runs).
 import math
 import threading
 import time
+from dataclasses import dataclass
 
 from parafoil_common.core import HeadingCommand
+from parafoil_common.core.settings import setting
 from parafoil_common.ros_interface import (
     TOPIC,
-    declare,
+    declare_settings,
     diagnostic_array,
     heading_command_msg,
     latched_qos,
@@ -31,56 +33,9 @@ from rclpy.node import Node
 from .core import EmSettings, EnergyManagementGuidance, Replanner, ReplanSettings, ScpSettings
 
 
-def declare_replan_settings(node):
-    d = ReplanSettings()
-    heading = declare(node, "target_heading_rad", float("nan") if d.target_heading_rad is None else
-                      d.target_heading_rad, "landing heading (ENU rad); NaN = into the surface wind",
-                      allow_nan=True)
-    return ReplanSettings(
-        period_s=declare(node, "replan_period_s", d.period_s, "replan period (s)", 0.1, 60.0),
-        deviation_m=declare(node, "replan_deviation_m", d.deviation_m, "replan when this far off the plan", 0.5, 500.0),
-        min_altitude_m=declare(node, "min_replan_altitude_m", d.min_altitude_m, "no replans below (m)", 0.0, 500.0),
-        max_turn_rate_rps=declare(node, "max_turn_rate_rps", d.max_turn_rate_rps, "planning turn-rate bound",
-                                  0.01, 2.0),
-        nodes=declare(node, "nodes", d.nodes, "SCP nodes N", 3, 200),
-        final_approach_s=declare(node, "final_approach_s", d.final_approach_s, "final approach duration", 0.0, 120.0),
-        final_approach_turn_rate_rps=declare(node, "final_approach_turn_rate_rps", d.final_approach_turn_rate_rps,
-                                             "turn-rate bound on the final approach", 0.001, 2.0),
-        target_x_m=declare(node, "target_x_m", d.target_x_m, "target east (m, map)", -1e5, 1e5),
-        target_y_m=declare(node, "target_y_m", d.target_y_m, "target north (m, map)", -1e5, 1e5),
-        target_heading_rad=None if math.isnan(heading) else heading,
-        miss_weight=declare(node, "miss_weight", d.miss_weight, "cost per m of terminal miss", 1e-3, 1e6),
-        heading_weight=declare(node, "heading_weight", d.heading_weight, "cost per rad of final heading error",
-                               0.0, 1e6),
-        time_margin=declare(node, "time_margin", d.time_margin, "energy margin (fraction of time to go)", 0.0, 0.6),
-        time_margin_floor_s=declare(node, "time_margin_floor_s", d.time_margin_floor_s,
-                                    "no energy margin on the last this-many seconds", 0.0, 600.0),
-        margin_gust_floor_mps=declare(node, "margin_gust_floor_mps", d.margin_gust_floor_mps,
-                                      "estimated gust RMS below which no energy margin is kept", 0.0, 10.0),
-        margin_gust_reference_mps=declare(node, "margin_gust_reference_mps", d.margin_gust_reference_mps,
-                                          "estimated gust RMS at which the full margin is kept", 0.01, 20.0),
-        turn_accel_weight=declare(node, "turn_accel_weight", d.turn_accel_weight,
-                                  "SCP weight of the integrated turn acceleration (0 = paper)", 0.0, 1e7),
-        estimate_gust=declare(node, "estimate_gust", d.estimate_gust, "plan with the in-flight gust estimate"),
-        estimate_wind_bias=declare(node, "estimate_wind_bias", d.estimate_wind_bias,
-                                   "plan with the in-flight estimate of the forecast error"),
-    )
-
-
-def declare_em_settings(node):
-    d = EmSettings()
-    return EmSettings(
-        final_approach_altitude_m=declare(node, "final_approach_altitude_m", d.final_approach_altitude_m,
-                                          "height at the start of the final approach (m)", 1.0, 2000.0),
-        emc_upwind_m=declare(node, "emc_upwind_m", d.emc_upwind_m, "energy-management centre upwind of the "
-                             "target (m)", 0.0, 1e4),
-        loiter_radius_m=declare(node, "loiter_radius_m", d.loiter_radius_m, "loiter radius about the EMC (m)",
-                                1.0, 5000.0),
-        energy_margin=declare(node, "energy_margin", d.energy_margin, "leave the EMC when h <= margin x h needed",
-                              1.0, 5.0),
-        target_x_m=declare(node, "target_x_m", d.target_x_m, "target east (m, map)", -1e5, 1e5),
-        target_y_m=declare(node, "target_y_m", d.target_y_m, "target north (m, map)", -1e5, 1e5),
-    )
+@dataclass
+class GuidanceNodeSettings:
+    wind_wait_s: float = setting(1.0, "wall time to wait for the wind profile on a sample (s)", 0.0, 60.0)
 
 
 class GuidanceNode(Node):
@@ -89,22 +44,19 @@ class GuidanceNode(Node):
     def __init__(self, context=None, parameter_overrides=None, kind=None):
         super().__init__("parafoil_guidance", context=context, parameter_overrides=parameter_overrides or [])
         self.kind = kind or self.KIND
+        # in-flight parameters (target, weights) write into the live settings object; a new target
+        # makes the SCP replan at the next sample
         if self.kind == "em":
-            settings = declare_em_settings(self)
+            settings = declare_settings(self, EmSettings, on_change=self._on_target_param)
             self.guidance = EnergyManagementGuidance(settings)
             describe = f"energy management (EM baseline), loiter radius {settings.loiter_radius_m} m"
         else:
-            settings = declare_replan_settings(self)
-            sd = ScpSettings()
-            scp = ScpSettings(
-                max_iterations=declare(self, "scp_max_iterations", sd.max_iterations, "SCP iteration cap", 1, 200),
-                time_budget_s=declare(self, "scp_time_budget_s", sd.time_budget_s, "SCP wall-time budget (s)",
-                                      0.001, 30.0))
+            settings = declare_settings(self, ReplanSettings, on_change=self._on_target_param)
+            scp = declare_settings(self, ScpSettings, prefix="scp_")
             self.guidance = Replanner(settings, scp)
-            describe = (f"SCP N={settings.nodes}, replan every {settings.period_s} s or {settings.deviation_m} m "
-                        "off")
-        self.wind_wait_s = declare(self, "wind_wait_s", 1.0, "wall time to wait for the wind profile on a sample", 0.0,
-                                   60.0)
+            describe = (f"SCP N={settings.nodes}, replan every {settings.replan_period_s} s or "
+                        f"{settings.replan_deviation_m} m off")
+        self.wind_wait_s = declare_settings(self, GuidanceNodeSettings).wind_wait_s
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import PointStamped, PoseStamped
         from nav_msgs.msg import Odometry, Path
@@ -132,6 +84,10 @@ class GuidanceNode(Node):
             self.get_logger().info(f"guidance: wind profile with {len(self.wind.altitude_m)} levels received")
         except ValueError as e:
             self.get_logger().error(f"guidance: wind profile rejected: {e}")
+
+    def _on_target_param(self, name):
+        if name.startswith("target_"):
+            self.guidance.set_target(self.guidance.s.target_x_m, self.guidance.s.target_y_m)
 
     def _on_target(self, msg):
         x, y = msg.point.x, msg.point.y

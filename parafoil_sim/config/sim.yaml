@@ -1,26 +1,30 @@
-# parafoil_sim node parameters: the default mission of `make land` (ENU, SI, target at the origin).
-# Released upwind of the target (computed-air-release-point style), light turbulence.
+# sim_node parameters: the default mission of `make land` (core.scenario.FlightConditions, ENU, SI, target at the origin) and node.SimNodeSettings.
+# Every value is its settings dataclass default (the one home of defaults; tests/test_settings.py checks).
 parafoil_sim:
   ros__parameters:
-    seed: 1
-    vehicle: snowflake            # Yakimenko 2015 Table 5.3 (REFERENCE_NOTES.md)
-    mass_factor: 1.0
-    initial_x_m: 350.0
-    initial_y_m: 120.0
-    initial_z_m: 500.0
-    initial_heading_rad: 2.0
-    wind_speed_10m_mps: 2.5       # mean wind at 10 m, power-law shear above
-    wind_from_rad: 0.0            # blowing FROM the east
-    shear_exponent: 0.14285714285714285  # 1/7, neutral boundary layer
-    veer_rad_per_km: 0.3
-    turbulence: light             # MIL-F-8785C Dryden, W20 = 15 kt
-    nav_position_std_m: 0.0
-    nav_velocity_std_mps: 0.0
-    nav_heading_std_rad: 0.0
-    nav_latency_s: 0.0            # odometry is stamped with the measurement time
-    forecast_random_mps: 0.0
-    nav_rate_hz: 10.0
-    rate_factor: 0.0              # 0 = as fast as the nodes answer; 1 = real time
-    lockstep_timeout_s: 1.0
-    max_time_s: 1500.0
-    exit_on_touchdown: false
+    # FlightConditions
+    seed: 1  # turbulence / navigation noise / forecast error seed
+    vehicle: snowflake  # vehicle parameter set
+    mass_factor: 1.0  # payload mass scale
+    initial_x_m: 350.0  # release east of the target (m)
+    initial_y_m: 120.0  # release north of the target (m)
+    initial_z_m: 500.0  # release altitude above the target (m)
+    initial_heading_rad: 2.0  # heading at release, CCW from east (rad)
+    wind_speed_10m_mps: 2.5  # mean wind at 10 m (m/s)
+    wind_from_rad: 0.0  # direction the wind blows FROM (ENU rad)
+    shear_exponent: 0.14285714285714285  # power-law shear exponent (1/7: neutral boundary layer)
+    veer_rad_per_km: 0.3  # wind veer with altitude (rad/km)
+    turbulence: light  # MIL-F-8785C turbulence level
+    nav_position_std_m: 0.0  # navigation position noise (m)
+    nav_velocity_std_mps: 0.0  # navigation velocity noise (m/s)
+    nav_heading_std_rad: 0.0  # navigation heading noise (rad)
+    nav_latency_s: 0.0  # navigation latency; odometry is stamped with the measurement time (s)
+    forecast_random_mps: 0.0  # random error of the known wind profile (m/s)
+    # SimNodeSettings
+    nav_rate_hz: 10.0  # navigation / control rate (Hz)
+    rate_factor: 0.0  # x real time; 0 = as fast as the other nodes answer
+    lockstep_timeout_s: 1.0  # wall time to wait for a brake command before holding the last (s)
+    max_time_s: 1500.0  # end the run after this sim time (s)
+    exit_on_touchdown: false  # stop spinning after touchdown
+    start_when_subscribers: 0  # start the flight when this many nodes subscribe to the odometry and a brake publisher is matched
+    start_timeout_s: 10.0  # start anyway after this wall time (s)

@@ -10,12 +10,14 @@ never freezes the simulation.
 """
 import math
 import time
+from dataclasses import dataclass
 
 from parafoil_common.core import TIME_TOLERANCE_S, landing_errors, landing_heading_rad
+from parafoil_common.core.settings import setting
 from parafoil_common.ros_interface import (
     BRAKE_NAMES,
     TOPIC,
-    declare,
+    declare_settings,
     diagnostic_array,
     latched_qos,
     odometry_msg,
@@ -28,48 +30,33 @@ from parafoil_common.ros_interface import (
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
-from .core.scenario import FlightConditions, build_sim, known_wind, landing_state, truth_wind
+from .core.scenario import PARAMETER_NAMES, FlightConditions, build_sim, known_wind, landing_state, truth_wind
 
 
-def declare_scenario(node):
-    """FlightConditions parameters (core.scenario). Defaults: the `make land` mission of
-    config/sim.yaml (tested equal), so a bare `ros2 run parafoil_sim sim_node` flies it."""
-    d = FlightConditions()
-    return FlightConditions(
-        seed=declare(node, "seed", 1, "turbulence / noise seed", 0, 2 ** 31 - 1),
-        vehicle=declare(node, "vehicle", d.vehicle, "vehicle parameter set", choices=("snowflake", "heavy")),
-        mass_factor=declare(node, "mass_factor", d.mass_factor, "payload mass scale", 0.5, 2.0),
-        x_m=declare(node, "initial_x_m", 350.0, "release east of the target (m)", -2e4, 2e4),
-        y_m=declare(node, "initial_y_m", 120.0, "release north of the target (m)", -2e4, 2e4),
-        z_m=declare(node, "initial_z_m", 500.0, "release altitude above the target (m)", 20.0, 1e4),
-        heading_rad=declare(node, "initial_heading_rad", 2.0, "heading at release, CCW from east", -10.0, 10.0),
-        wind_speed_mps=declare(node, "wind_speed_10m_mps", 2.5, "mean wind at 10 m (m/s)", 0.0, 30.0),
-        wind_from_rad=declare(node, "wind_from_rad", 0.0, "direction the wind blows FROM (ENU rad)", -10.0, 10.0),
-        shear_exponent=declare(node, "shear_exponent", d.shear_exponent, "power-law shear exponent", 0.0, 0.6),
-        veer_rad_per_km=declare(node, "veer_rad_per_km", d.veer_rad_per_km, "wind veer with altitude", -3.0, 3.0),
-        turbulence=declare(node, "turbulence", d.turbulence, "MIL-F-8785C level",
-                           choices=("none", "light", "moderate", "severe")),
-        nav_position_std_m=declare(node, "nav_position_std_m", 0.0, "navigation position noise (m)", 0.0, 50.0),
-        nav_velocity_std_mps=declare(node, "nav_velocity_std_mps", 0.0, "navigation velocity noise", 0.0, 5.0),
-        nav_heading_std_rad=declare(node, "nav_heading_std_rad", 0.0, "navigation heading noise", 0.0, 0.5),
-        nav_latency_s=declare(node, "nav_latency_s", 0.0, "navigation latency (s)", 0.0, 2.0),
-        forecast_random_mps=declare(node, "forecast_random_mps", 0.0, "random error of the known wind", 0.0, 10.0),
-    )
+@dataclass
+class SimNodeSettings:
+    """Stepping of the sim node (the flight itself: core.scenario.FlightConditions)."""
+
+    nav_rate_hz: float = setting(10.0, "navigation / control rate (Hz)", 1.0, 100.0)
+    rate_factor: float = setting(0.0, "x real time; 0 = as fast as the other nodes answer", 0.0, 1000.0)
+    lockstep_timeout_s: float = setting(1.0, "wall time to wait for a brake command before holding the last (s)",
+                                        0.01, 60.0)
+    max_time_s: float = setting(1500.0, "end the run after this sim time (s)", 1.0, 1e5)
+    exit_on_touchdown: bool = setting(False, "stop spinning after touchdown")
+    start_when_subscribers: int = setting(0, "start the flight when this many nodes subscribe to the odometry "
+                                             "and a brake publisher is matched", 0, 100)
+    start_timeout_s: float = setting(10.0, "start anyway after this wall time (s)", 0.0, 600.0)
 
 
 class SimNode(Node):
     def __init__(self, context=None, parameter_overrides=None):
         super().__init__("parafoil_sim", context=context, parameter_overrides=parameter_overrides or [])
-        self.scn = declare_scenario(self)
-        self.nav_rate_hz = declare(self, "nav_rate_hz", 10.0, "navigation / control period (Hz)", 1.0, 100.0)
-        self.rate_factor = declare(self, "rate_factor", 0.0, "x real time; 0 = as fast as possible", 0.0, 1000.0)
-        self.lockstep_timeout_s = declare(self, "lockstep_timeout_s", 1.0,
-                                          "wall time to wait for a brake command before holding the last", 0.01, 60.0)
-        self.max_time_s = declare(self, "max_time_s", 1500.0, "end the run after this sim time", 1.0, 1e5)
-        self.exit_on_touchdown = declare(self, "exit_on_touchdown", False, "stop spinning after touchdown")
-        self.start_subscribers = declare(self, "start_when_subscribers", 0, "start the flight when this many nodes "
-                                         "subscribe to the odometry and a brake publisher is matched", 0, 100)
-        self.start_timeout_s = declare(self, "start_timeout_s", 10.0, "start anyway after this wall time", 0.0, 600.0)
+        self.scn = declare_settings(self, FlightConditions, names=PARAMETER_NAMES)
+        st = declare_settings(self, SimNodeSettings)
+        self.nav_rate_hz, self.rate_factor, self.lockstep_timeout_s = st.nav_rate_hz, st.rate_factor, \
+            st.lockstep_timeout_s
+        self.max_time_s, self.exit_on_touchdown = st.max_time_s, st.exit_on_touchdown
+        self.start_subscribers, self.start_timeout_s = st.start_when_subscribers, st.start_timeout_s
         self.truth = truth_wind(self.scn)
         self.known = known_wind(self.scn, self.truth)
         self.sim = build_sim(self.scn, self.truth)

@@ -2,72 +2,70 @@
 
 Every run's scenario is drawn from its own seed alone (numpy default_rng(seed)), so run k of a
 campaign is reproducible by itself, whatever --jobs is. Both guidances fly the same scenarios.
-A dispersion is [low, high] (uniform) or a single number (fixed). The default file is
-parafoil_sim/config/campaign_default.yaml; its comments say where each range comes from.
+A dispersion is [low, high] (uniform) or a single number (fixed). The defaults are the file
+parafoil_bringup/config/campaign_default.yaml (its comments say where each range comes from);
+another campaign file lists only what it changes.
 """
 import copy
-import dataclasses
 import math
+import os
 
 import numpy as np
 import yaml
+from parafoil_common.core.settings import SettingsError, settings_from_dict
 from parafoil_control.core import ControllerGains
 from parafoil_guidance.core import ReplanSettings
 from parafoil_guidance.core.wind_estimator import WindEstimatorSettings
 
 from .closed_loop import Scenario
 
-DEFAULT_CAMPAIGN = {
-    "vehicle": "snowflake",
-    "mass_factor": [0.9, 1.1],
-    "release_altitude_m": [400.0, 600.0],
-    "release_distance_m": [100.0, 400.0],
-    "release_bearing_from_upwind_deg": [-60.0, 60.0],
-    "heading_deg": [-180.0, 180.0],
-    "wind_speed_10m_mps": [0.5, 3.0],
-    "wind_from_deg": [0.0, 360.0],
-    "shear_exponent": [0.10, 0.20],
-    "veer_rad_per_km": [-0.3, 0.3],
-    "turbulence": "light",
-    "nav_position_std_m": 0.3,
-    "nav_velocity_std_mps": 0.05,
-    "nav_heading_std_deg": 1.0,
-    "nav_latency_s": 0.1,
-    "forecast_bias_mps": 0.0,
-    "forecast_random_mps": 0.0,
-    "replan": {},
-    "gains": {},
-    "wind_estimator": {},
-}
-
-_RANGES = ("mass_factor", "release_altitude_m", "release_distance_m", "release_bearing_from_upwind_deg",
-           "heading_deg", "wind_speed_10m_mps", "wind_from_deg", "shear_exponent", "veer_rad_per_km",
-           "nav_position_std_m", "nav_velocity_std_mps", "nav_heading_std_deg", "nav_latency_s",
-           "forecast_bias_mps", "forecast_random_mps")
+DEFAULT_FILE = "campaign_default.yaml"
+_SETTINGS = {"replan": ReplanSettings, "gains": ControllerGains, "wind_estimator": WindEstimatorSettings}
+TURBULENCE_LEVELS = ("none", "light", "moderate", "severe")
 
 
 class CampaignError(ValueError):
     pass
 
 
+def config_path(name):
+    """A file of parafoil_bringup/config: from the source tree (also under colcon --symlink-install),
+    else from the installed share directory."""
+    src = os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "config", name)
+    if os.path.exists(src):
+        return os.path.normpath(src)
+    for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):   # the ament index's rule
+        path = os.path.join(prefix, "share", "parafoil_bringup", "config", name)
+        if prefix and os.path.exists(path):
+            return path
+    raise CampaignError(f"cannot find {name}: neither in the source tree nor in an installed parafoil_bringup")
+
+
+def _read(path):
+    try:
+        with open(path) as f:
+            data = yaml.safe_load(f) or {}
+    except (OSError, yaml.YAMLError) as e:
+        raise CampaignError(f"cannot read campaign file {path}: {e}") from e
+    if not isinstance(data, dict):
+        raise CampaignError(f"campaign file {path}: expected a mapping at top level")
+    return data
+
+
 def load_campaign(path=None, overrides=None):
-    """Default campaign, updated by a YAML file and then by a dict; validated."""
-    cfg = copy.deepcopy(DEFAULT_CAMPAIGN)
+    """The default campaign file, updated by a campaign file and then by a dict; validated."""
+    defaults = _read(config_path(DEFAULT_FILE))
+    cfg = copy.deepcopy(defaults)
     if path:
-        try:
-            with open(path) as f:
-                data = yaml.safe_load(f) or {}
-        except (OSError, yaml.YAMLError) as e:
-            raise CampaignError(f"cannot read campaign file {path}: {e}") from e
-        if not isinstance(data, dict):
-            raise CampaignError(f"campaign file {path}: expected a mapping at top level")
-        cfg.update(data)
+        cfg.update(_read(path))
     if overrides:
         cfg.update(overrides)
-    unknown = set(cfg) - set(DEFAULT_CAMPAIGN)
+    unknown = set(cfg) - set(defaults)
     if unknown:
-        raise CampaignError(f"unknown campaign keys: {sorted(unknown)} (known: {sorted(DEFAULT_CAMPAIGN)})")
-    for k in _RANGES:
+        raise CampaignError(f"unknown campaign keys: {sorted(unknown)} (known: {sorted(defaults)})")
+    for k, default in defaults.items():   # dispersions: the keys whose default is a number or a range
+        if not isinstance(default, (int, float, list)) or isinstance(default, bool):
+            continue
         v = cfg[k]
         lo_hi = v if isinstance(v, (list, tuple)) else [v, v]
         if len(lo_hi) != 2 or not all(isinstance(x, (int, float)) and math.isfinite(x) for x in lo_hi) \
@@ -76,16 +74,15 @@ def load_campaign(path=None, overrides=None):
         cfg[k] = [float(lo_hi[0]), float(lo_hi[1])]
     if cfg["release_altitude_m"][0] <= 20.0:
         raise CampaignError("release_altitude_m must be above 20 m")
-    if cfg["turbulence"] not in ("none", "light", "moderate", "severe"):
+    if cfg["turbulence"] not in TURBULENCE_LEVELS:
         raise CampaignError(f"turbulence must be none|light|moderate|severe (got {cfg['turbulence']!r})")
-    for k, settings in (("replan", ReplanSettings), ("gains", ControllerGains),
-                        ("wind_estimator", WindEstimatorSettings)):
+    for k, settings in _SETTINGS.items():
         if not isinstance(cfg[k], dict):
             raise CampaignError(f"{k} must be a mapping")
-        known = {f.name for f in dataclasses.fields(settings)}
-        if set(cfg[k]) - known:
-            raise CampaignError(f"{k}: unknown {settings.__name__} fields {sorted(set(cfg[k]) - known)} "
-                                f"(known: {sorted(known)})")
+        try:
+            settings_from_dict(settings, cfg[k], where=f"{k}: ")
+        except SettingsError as e:
+            raise CampaignError(str(e)) from e
     return cfg
 
 
@@ -124,9 +121,9 @@ def statistics(runs):
     centre = xy.mean(axis=0)
     return {
         "runs": int(miss.size),
+        # the median radial miss about the target is the CEP50 about the target; the mean point
+        # of impact (the bias) is reported beside it
         "median_miss_m": float(np.median(miss)),
-        # CEP50 about the target (= median radial miss); the mean point of impact is reported beside
-        "cep50_m": float(np.percentile(miss, 50)),
         "p95_miss_m": float(np.percentile(miss, 95)),
         "max_miss_m": float(miss.max()),
         "mean_miss_m": float(miss.mean()),

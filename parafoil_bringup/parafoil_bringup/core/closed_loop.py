@@ -15,9 +15,9 @@ from parafoil_common.core import NavState, WindProfile, landing_errors
 from parafoil_control.core import ControllerGains, TrackingController
 from parafoil_guidance.core import make_guidance
 from parafoil_sim.core.scenario import (
-    SIM_PARAMETERS,
     FlightConditions,
     build_sim,
+    conditions_from_parameters,
     known_wind,
     landing_state,
     truth_wind,
@@ -44,7 +44,7 @@ def scenario_from_sim_yaml(path, **overrides):
     """The Scenario a sim_node parameter file describes (so the ROS-free runner flies the same)."""
     import yaml
     params = yaml.safe_load(open(path))["parafoil_sim"]["ros__parameters"]
-    kw = {field: params[name] for name, field in SIM_PARAMETERS.items() if name in params}
+    kw = conditions_from_parameters(params)
     kw.update(overrides)
     return Scenario(**kw)
 

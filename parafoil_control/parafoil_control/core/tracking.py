@@ -13,6 +13,7 @@ import math
 from dataclasses import dataclass
 
 from parafoil_common.core import HeadingCommand, NavState, wrap_pi
+from parafoil_common.core.settings import setting
 
 
 def finite(*xs):
@@ -21,16 +22,21 @@ def finite(*xs):
 
 @dataclass
 class ControllerGains:
-    k_heading: float = 0.8          # 1/s: turn-rate command per rad of heading error
-    k_cross: float = 0.015          # rad/s per m of cross-track error
-    cross_sat_m: float = 25.0       # cross-track error beyond this is clipped (large errors: replan)
-    max_turn_rate_rps: float = 0.45  # feedback authority (guidance plans with less)
-    k_along: float = 0.02           # symmetric brake per m of along-track error (ahead -> brake)
-    k_along_i: float = 0.002        # integral gain (1/m/s)
-    ds_trim: float = 0.2            # nominal symmetric brake (authority both ways)
-    ds_max: float = 0.6
-    flare_altitude_m: float = 4.0   # flare: full symmetric brake below this height
-    flare_brake: float = 1.0
+    k_heading: float = setting(0.8, "turn-rate command per rad of heading error (1/s)", 0.0, 10.0, in_flight=True)
+    k_cross: float = setting(0.015, "turn-rate command per m of cross-track error (rad/s/m)", 0.0, 1.0,
+                             in_flight=True)
+    cross_sat_m: float = setting(25.0, "cross-track error clip: larger errors are the replanner's job (m)",
+                                 0.1, 1000.0, in_flight=True)
+    max_turn_rate_rps: float = setting(0.45, "feedback turn-rate authority; the guidance plans with less (rad/s)",
+                                       0.01, 3.0, in_flight=True)
+    k_along: float = setting(0.02, "symmetric brake per m of along-track error, ahead -> brake (1/m)", 0.0, 1.0,
+                             in_flight=True)
+    k_along_i: float = setting(0.002, "along-track integral gain (1/m/s)", 0.0, 1.0, in_flight=True)
+    ds_trim: float = setting(0.2, "nominal symmetric brake: authority both ways", 0.0, 1.0, in_flight=True)
+    ds_max: float = setting(0.6, "max symmetric brake while tracking", 0.0, 1.0, in_flight=True)
+    flare_altitude_m: float = setting(4.0, "flare: full symmetric brake below this height (m)", 0.0, 100.0,
+                                      in_flight=True)
+    flare_brake: float = setting(1.0, "flare symmetric brake", 0.0, 1.0, in_flight=True)
 
 
 @dataclass

@@ -15,16 +15,18 @@ import math
 from dataclasses import dataclass
 
 from parafoil_common.core import HeadingCommand, NavState, landing_heading_rad, wrap_pi
+from parafoil_common.core.settings import setting
 
 
 @dataclass
 class EmSettings:
-    final_approach_altitude_m: float = 60.0  # height at the start of the final approach leg
-    emc_upwind_m: float = 150.0              # EMC offset upwind of the target
-    loiter_radius_m: float = 60.0
-    energy_margin: float = 1.15              # switch to FTP when h <= margin * h needed
-    target_x_m: float = 0.0
-    target_y_m: float = 0.0
+    final_approach_altitude_m: float = setting(60.0, "height at the start of the final approach (m)", 1.0, 2000.0)
+    emc_upwind_m: float = setting(150.0, "energy-management centre upwind of the target (m)", 0.0, 1e4)
+    loiter_radius_m: float = setting(60.0, "loiter radius about the EMC (m)", 1.0, 5000.0)
+    energy_margin: float = setting(1.15, "leave the EMC for the final-turn point when h <= margin x h needed",
+                                   1.0, 5.0)
+    target_x_m: float = setting(0.0, "target east (m, map)", -1e5, 1e5, in_flight=True)
+    target_y_m: float = setting(0.0, "target north (m, map)", -1e5, 1e5, in_flight=True)
 
 
 class EnergyManagementGuidance:

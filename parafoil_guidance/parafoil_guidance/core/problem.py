@@ -11,6 +11,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from parafoil_common.core import WindProfile
 
+# turn-rate bound on the final approach (rad/s), when final_approach_s > 0; ReplanSettings uses it too
+FINAL_APPROACH_TURN_RATE_RPS = 0.1
+
 
 class ProblemError(ValueError):
     """Invalid guidance problem (bad or missing input)."""
@@ -71,7 +74,7 @@ class GuidanceProblem:
     # bound drops to final_approach_turn_rate_rps, so the plan lines up on its final heading early
     # (a straight final into the wind, as flown in practice) instead of turning until touchdown
     final_approach_s: float = 0.0
-    final_approach_turn_rate_rps: float = 0.05
+    final_approach_turn_rate_rps: float = FINAL_APPROACH_TURN_RATE_RPS
     # turn rate being flown now (rad/s): with weights.turn_accel > 0 the plan starts from it
     turn_rate_rps: float | None = None
 

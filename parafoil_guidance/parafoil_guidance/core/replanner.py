@@ -6,69 +6,57 @@ from dataclasses import dataclass
 
 import numpy as np
 from parafoil_common.core import NavState, landing_heading_rad
+from parafoil_common.core.settings import setting
 from parafoil_common.core.timebase import TIME_TOLERANCE_S
 
 from .model import DescentModel
-from .problem import GuidanceProblem, ProblemError, Weights
+from .problem import FINAL_APPROACH_TURN_RATE_RPS, GuidanceProblem, ProblemError, Weights
 from .scp import Plan, ScpGuidance, ScpSettings
 from .wind_estimator import WindEstimator, WindEstimatorSettings
 
 
 @dataclass
 class ReplanSettings:
-    period_s: float = 2.0            # replan period
-    deviation_m: float = 12.0        # replan when this far from the reference
-    min_altitude_m: float = 5.0      # below this, keep tracking the last plan (~1.5 s to touchdown)
-    max_turn_rate_rps: float = 0.25  # planning bound (the vehicle can do more: margin for feedback)
-    nodes: int = 40
-    # real-time iteration: a warm replan stops after this many SCP iterations (the best feasible
-    # iterate is returned and the next replan, 2 s later, continues from it); 58 % of the in-flight
-    # solve time went into the replans that ran to the 35-iteration cap
-    warm_max_iterations: int = 12
-    final_approach_s: float = 4.0    # straight-ish final leg (GuidanceProblem.final_approach_s)
-    final_approach_turn_rate_rps: float = 0.1
-    filter_tau_s: float = 3.0        # low-pass of the measured airspeed and sink rate
-    target_x_m: float = 0.0
-    target_y_m: float = 0.0
-    target_heading_rad: float | None = None  # None: into the ground wind (or `fallback_heading_rad`)
-    fallback_heading_rad: float = 0.0
-    miss_weight: float = 100.0       # Weights.miss (per m)
-    # Weights.heading (per unit of ||u_N/v_N - e_f||, ~per rad of final heading error); the paper's
-    # 10 leaves the final heading to chance under gusts. With miss_weight 100/m, 1000 prices 10 deg
-    # of touchdown heading like 1.7 m of miss: on 40 campaign seeds (100-139) the median heading
-    # error went 22 -> 5 deg (weight 100 -> 1000) with the median miss unchanged (13.0 / 13.9 m)
-    heading_weight: float = 1000.0
-    # SCP weight of the integrated turn acceleration, plans starting from the turn being flown
-    # (0: the paper's cost). Seeds 0-99, light turbulence: median / p95 miss 10.4 / 36.5 m at 0,
-    # 11.4 / 32.0 (30), 11.8 / 31.5 (300), 11.1 / 30.8 m (3000): within noise, so off by default
-    turn_accel_weight: float = 0.0
-    # energy margin: plans use this fraction less than the time left (the plan's sink rate is
-    # raised to match), so a headwind gust that costs distance is recoverable; the excess shrinks
-    # with the time to go (m x T) and each replan removes it
-    time_margin: float = 0.2
-    # the margin is scaled by the estimated gust RMS: m * clip((rms - floor) / (reference - floor),
-    # 0, 1). Gusts are what eat the margin, and a surplus is spent in S-turns near the ground that
-    # cost cross-track accuracy. The floor is the RMS the estimator reports in still air
-    # (navigation noise and the 4-DOF model's errors: 0.27-0.46 m/s median by altitude band on 20
-    # calm flights; light turbulence 1.0-1.4 m/s). Campaign seeds 0-99: calm air (turbulence none,
-    # navigation noise on) median / p95 miss 4.8 / 9.5 m with (0, 0.5) -> 1.2 / 4.0 m with
-    # (0.4, 0.8); light turbulence 10.4 / 36.5 -> 10.3 / 37.9 m (unchanged: the margin stays full).
-    # reference None = always the full margin
-    margin_gust_reference_mps: float | None = 0.8
-    margin_gust_floor_mps: float = 0.4
-    # no margin on the last this-many seconds: a surplus still held when the plan can no longer
-    # spend it (final approach, heading weight) lands long; on seeds 0-39 / 100-139 the median
-    # miss went 14.9 / 13.9 m -> 9.5 / 11.3 m (p95 36.6 / 25.3 -> 34.5 / 23.0) with 8 s
-    time_margin_floor_s: float = 8.0
-    # plan with profile + in-flight gust estimate (decaying over the plan, wind_estimator.py) and
-    # the filter's airspeed. The gust is a property of the air (earth-fixed axes in the plant) and
-    # stays correlated for L_u / V ~ 15-40 s below 100 m: on 100 campaign seeds (100-199) it cut
-    # the p95 miss from 46.6 to 31.0 m with the median unchanged (14.4 / 14.3 m).
-    estimate_gust: bool = True
-    # plan with profile + the estimator's slow bias (60 s average of the gust estimate), held
-    # constant over altitude: corrects a forecast error (with estimate_gust, only the rest of the
-    # gust decays)
-    estimate_wind_bias: bool = False
+    """In-flight replanning. The measured effect of each choice is in docs/results.md."""
+
+    replan_period_s: float = setting(2.0, "replan period (s)", 0.1, 60.0)
+    replan_deviation_m: float = setting(12.0, "replan when this far off the reference (m)", 0.5, 500.0)
+    min_replan_altitude_m: float = setting(5.0, "below this, keep tracking the last plan (m)", 0.0, 500.0)
+    max_turn_rate_rps: float = setting(0.25, "planning turn-rate bound; below the vehicle's authority, which "
+                                             "leaves the controller room for feedback (rad/s)", 0.01, 2.0)
+    nodes: int = setting(40, "SCP nodes N (the paper: about 40 suffice)", 3, 200)
+    warm_max_iterations: int = setting(12, "a warm replan stops after this many SCP iterations; the next replan "
+                                           "continues from it (real-time iteration)", 1, 200)
+    final_approach_s: float = setting(4.0, "final approach: the last this-many seconds of a plan fly at the lower "
+                                           "turn-rate bound below, so plans line up into the wind (s)", 0.0, 120.0)
+    final_approach_turn_rate_rps: float = setting(FINAL_APPROACH_TURN_RATE_RPS, "turn-rate bound on the final "
+                                                  "approach (rad/s)", 0.001, 2.0)
+    filter_tau_s: float = setting(3.0, "low-pass time constant of the measured airspeed and sink rate (s)",
+                                  0.01, 60.0)
+    target_x_m: float = setting(0.0, "target east (m, map)", -1e5, 1e5, in_flight=True)
+    target_y_m: float = setting(0.0, "target north (m, map)", -1e5, 1e5, in_flight=True)
+    target_heading_rad: float | None = setting(None, "landing heading (ENU rad); NaN = into the surface wind",
+                                               in_flight=True, none_as_nan=True)
+    fallback_heading_rad: float = setting(0.0, "landing heading in calm air when target_heading_rad is NaN (rad)",
+                                          -10.0, 10.0)
+    miss_weight: float = setting(100.0, "SCP cost per m of terminal miss (Weights.miss)", 1e-3, 1e6, in_flight=True)
+    heading_weight: float = setting(1000.0, "SCP cost per unit of ||u_N/v_N - e_f||, about per rad of final "
+                                            "heading error (Weights.heading)", 0.0, 1e6, in_flight=True)
+    turn_accel_weight: float = setting(0.0, "SCP weight of the integrated turn acceleration; > 0 starts plans "
+                                            "from the turn being flown (0 = the paper's cost)", 0.0, 1e7)
+    time_margin: float = setting(0.2, "energy margin: plans use this fraction less than the time left, so a "
+                                      "headwind gust stays recoverable", 0.0, 0.6)
+    margin_gust_reference_mps: float | None = setting(0.8, "estimated gust RMS at which the full margin is "
+                                                           "kept; NaN = always the full margin (m/s)",
+                                                      none_as_nan=True, low=0.01, high=20.0)
+    margin_gust_floor_mps: float = setting(0.4, "estimated gust RMS below which no margin is kept: what the "
+                                                "estimator reports in still air (m/s)", 0.0, 10.0)
+    time_margin_floor_s: float = setting(8.0, "no energy margin on the last this-many seconds, where a surplus "
+                                              "can no longer be spent (s)", 0.0, 600.0)
+    estimate_gust: bool = setting(True, "plan with the in-flight gust estimate, decaying over the plan, and the "
+                                        "filter's airspeed")
+    estimate_wind_bias: bool = setting(False, "plan with the in-flight estimate of the forecast error (the "
+                                              "estimator's slow average), held constant over altitude")
 
 
 class Replanner:
@@ -149,13 +137,13 @@ class Replanner:
             air = self.wind_estimator.airspeed_mps
         if air > 0.5 and sink > 0.1:
             self._filter(t, air, sink)
-        if self.airspeed is None or z < self.s.min_altitude_m:
+        if self.airspeed is None or z < self.s.min_replan_altitude_m:
             return None
-        due = t - self.t_last >= self.s.period_s - TIME_TOLERANCE_S
+        due = t - self.t_last >= self.s.replan_period_s - TIME_TOLERANCE_S
         if self.plan is not None and not due and not force:
             ref = self.plan.sample(t)
             xr, yr = ref.x_m, ref.y_m
-            if math.hypot(x - xr, y - yr) < self.s.deviation_m:
+            if math.hypot(x - xr, y - yr) < self.s.replan_deviation_m:
                 return None
         try:
             problem = GuidanceProblem(

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import clarabel
 import numpy as np
 from parafoil_common.core import ReferenceTrajectory, ros_time_s, wrap_pi
+from parafoil_common.core.settings import setting
 from scipy import sparse
 
 from .model import GL_NODES, DescentModel
@@ -43,9 +44,10 @@ def first_turn_rad(problem):
 
 @dataclass
 class ScpSettings:
-    max_iterations: int = 35
+    max_iterations: int = setting(35, "SCP iteration cap (the paper: < 35)", 1, 200)
     max_phase1_iterations: int = 28
-    time_budget_s: float = 1.0
+    time_budget_s: float = setting(1.0, "SCP wall-time budget (s): the best feasible iterate is returned",
+                                   0.001, 30.0)
     rel_tol: float = 1e-3          # stop on relative cost change (paper Sec. 3.2) ...
     abs_tol: float = 1e-3          # ... with an absolute floor (1e-3 = 10 um of miss at alpha1 = 100)
     fast_solver: bool = True       # equilibration/iterative refinement off; robust retry on failure

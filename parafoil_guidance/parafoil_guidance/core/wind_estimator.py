@@ -24,20 +24,27 @@ from dataclasses import dataclass
 
 import numpy as np
 from parafoil_common.core import WindProfile
+from parafoil_common.core.settings import setting
 from parafoil_common.core.timebase import TIME_TOLERANCE_S
 
 
 @dataclass
 class WindEstimatorSettings:
-    gust_tau_s: float = 25.0          # Dryden L_u / V near the ground, ~200 m / 7 m/s (MIL-F-8785C)
-    gust_sigma_mps: float = 1.2       # light turbulence sigma_u at 50 m (MIL-F-8785C worked value)
-    airspeed_walk_mps_per_sqrt_s: float = 0.02   # slow airspeed change (density, brake trim)
-    measurement_std_mps: float = 0.35  # sideslip, crab in turns, GNSS velocity noise
-    airspeed_prior_std_mps: float = 1.0
-    max_gust_mps: float = 5.0          # clamp: a larger "gust" is a fault, not wind
-    update_period_s: float = 1.0       # samples are averaged over this window, then one update
-    rms_tau_s: float = 30.0            # averaging time of the gust RMS (turbulence-level estimate)
-    bias_tau_s: float = 60.0           # averaging time of the slow part: the forecast error
+    gust_tau_s: float = setting(25.0, "gust correlation time: Dryden L_u / V near the ground, ~200 m / 7 m/s "
+                                      "(MIL-F-8785C) (s)", 0.1, 600.0)
+    gust_sigma_mps: float = setting(1.2, "gust prior std: light turbulence sigma_u at 50 m (MIL-F-8785C worked "
+                                         "value) (m/s)", 0.01, 20.0)
+    airspeed_walk_mps_per_sqrt_s: float = setting(0.02, "airspeed random walk: slow change with density and brake "
+                                                        "trim (m/s/sqrt(s))", 0.0, 10.0)
+    measurement_std_mps: float = setting(0.35, "velocity residual std: sideslip, crab in turns, GNSS noise (m/s)",
+                                         0.001, 20.0)
+    airspeed_prior_std_mps: float = setting(1.0, "airspeed prior std (m/s)", 0.001, 50.0)
+    max_gust_mps: float = setting(5.0, "clamp of the gust estimate: a larger 'gust' is a fault, not wind (m/s)",
+                                  0.0, 100.0)
+    update_period_s: float = setting(1.0, "samples are averaged over this window, then one update (s)", 0.0, 60.0)
+    rms_tau_s: float = setting(30.0, "averaging time of the gust RMS, the turbulence-level estimate (s)",
+                               0.1, 3600.0)
+    bias_tau_s: float = setting(60.0, "averaging time of the slow part, the forecast error (s)", 0.1, 3600.0)
 
 
 class WindEstimator:

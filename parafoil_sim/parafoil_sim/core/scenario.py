@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from parafoil_common.core import WindProfile
+from parafoil_common.core.settings import setting
 
 from .environment.wind import TurbulenceSettings, power_law_profile
 from .simulator import InitialState, NavNoise, SimConfig, Simulator
@@ -17,37 +18,41 @@ from .vehicle import load_vehicle
 
 @dataclass
 class FlightConditions:
-    """One drop. Wind: power-law shear (speed at 10 m, blowing FROM wind_from_rad, ENU angle)."""
+    """One drop. Wind: power-law shear (speed at 10 m, blowing FROM wind_from_rad, ENU angle).
+    Defaults: the `make land` mission (config/sim.yaml, tested equal), released upwind of the target."""
 
-    seed: int = 0
-    vehicle: str = "snowflake"
-    mass_factor: float = 1.0
-    x_m: float = -400.0
-    y_m: float = 150.0
-    z_m: float = 500.0
-    heading_rad: float = 0.0
-    wind_speed_mps: float = 3.0
-    wind_from_rad: float = 0.0
-    shear_exponent: float = 1.0 / 7.0
-    veer_rad_per_km: float = 0.3
-    turbulence: str = "light"
-    nav_position_std_m: float = 0.0
-    nav_velocity_std_mps: float = 0.0
-    nav_heading_std_rad: float = 0.0
-    nav_latency_s: float = 0.0
+    seed: int = setting(1, "turbulence / navigation noise / forecast error seed", 0, 2 ** 31 - 1)
+    vehicle: str = setting("snowflake", "vehicle parameter set", choices=("snowflake", "heavy"))
+    mass_factor: float = setting(1.0, "payload mass scale", 0.5, 2.0)
+    x_m: float = setting(350.0, "release east of the target (m)", -2e4, 2e4)
+    y_m: float = setting(120.0, "release north of the target (m)", -2e4, 2e4)
+    z_m: float = setting(500.0, "release altitude above the target (m)", 20.0, 1e4)
+    heading_rad: float = setting(2.0, "heading at release, CCW from east (rad)", -10.0, 10.0)
+    wind_speed_mps: float = setting(2.5, "mean wind at 10 m (m/s)", 0.0, 30.0)
+    wind_from_rad: float = setting(0.0, "direction the wind blows FROM (ENU rad)", -10.0, 10.0)
+    shear_exponent: float = setting(1.0 / 7.0, "power-law shear exponent (1/7: neutral boundary layer)", 0.0, 0.6)
+    veer_rad_per_km: float = setting(0.3, "wind veer with altitude (rad/km)", -3.0, 3.0)
+    turbulence: str = setting("light", "MIL-F-8785C turbulence level", choices=("none", "light", "moderate",
+                                                                                  "severe"))
+    nav_position_std_m: float = setting(0.0, "navigation position noise (m)", 0.0, 50.0)
+    nav_velocity_std_mps: float = setting(0.0, "navigation velocity noise (m/s)", 0.0, 5.0)
+    nav_heading_std_rad: float = setting(0.0, "navigation heading noise (rad)", 0.0, 0.5)
+    nav_latency_s: float = setting(0.0, "navigation latency; odometry is stamped with the measurement time (s)",
+                                   0.0, 2.0)
     forecast_bias_mps: tuple = (0.0, 0.0)   # wind known to the guidance = truth mean + bias + noise
-    forecast_random_mps: float = 0.0
+    forecast_random_mps: float = setting(0.0, "random error of the known wind profile (m/s)", 0.0, 10.0)
 
 
-# sim_node parameter name -> FlightConditions field (parafoil_sim/config/sim.yaml uses the left names)
-SIM_PARAMETERS = {"seed": "seed", "vehicle": "vehicle", "mass_factor": "mass_factor", "initial_x_m": "x_m",
-                  "initial_y_m": "y_m", "initial_z_m": "z_m", "initial_heading_rad": "heading_rad",
-                  "wind_speed_10m_mps": "wind_speed_mps", "wind_from_rad": "wind_from_rad",
-                  "shear_exponent": "shear_exponent", "veer_rad_per_km": "veer_rad_per_km",
-                  "turbulence": "turbulence", "nav_position_std_m": "nav_position_std_m",
-                  "nav_velocity_std_mps": "nav_velocity_std_mps", "nav_heading_std_rad": "nav_heading_std_rad",
-                  "nav_latency_s": "nav_latency_s",
-                  "forecast_random_mps": "forecast_random_mps"}
+# FlightConditions field -> sim_node parameter name, where they differ (config/sim.yaml uses the parameters)
+PARAMETER_NAMES = {"x_m": "initial_x_m", "y_m": "initial_y_m", "z_m": "initial_z_m",
+                   "heading_rad": "initial_heading_rad", "wind_speed_mps": "wind_speed_10m_mps"}
+
+
+def conditions_from_parameters(params: dict) -> dict:
+    """FlightConditions fields from sim_node parameters (a params file's ros__parameters)."""
+    from parafoil_common.core.settings import described_fields
+    names = [(f.name, PARAMETER_NAMES.get(f.name, f.name)) for f in described_fields(FlightConditions)]
+    return {field: params[name] for field, name in names if name in params}
 
 
 def landing_state(sim: Simulator):
