@@ -43,16 +43,16 @@ def analyse(dec):
     solves = []
     for _, m in dec["/parafoil/guidance/diagnostics"]:
         v = diagnostic_values(m)
-        if v.get("new_plan") == "True" and "solve_time_ms" in v:
-            solves.append((m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, float(v["solve_time_ms"]),
-                           int(v.get("iterations", 0)), v.get("status", "")))
+        if v.get("new_plan") is True and "solve_time_ms" in v:
+            solves.append((m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, v["solve_time_ms"],
+                           v.get("iterations", 0), v.get("status", "")))
     summary = {"flight_time_s": float(t[-1] - t[0]), "odometry_samples": len(t), "plans": len(plans)}
     if dec["/parafoil/touchdown"]:
         td = diagnostic_values(dec["/parafoil/touchdown"][-1][1])
         for k in ("miss_m", "heading_error_deg", "touchdown_vertical_mps", "touchdown_horizontal_mps", "x_m", "y_m",
                   "t_s"):
             if k in td:
-                summary[k] = float(td[k])
+                summary[k] = td[k]
         summary["touchdown"] = dec["/parafoil/touchdown"][-1][1].status[0].message
         summary["flight_time_s"] = summary.get("t_s", summary["flight_time_s"])
     else:

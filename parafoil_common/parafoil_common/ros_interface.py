@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from .core import HeadingCommand, NavState, ReferenceTrajectory, WindProfile
+from .core import HeadingCommand, NavState, ReferenceTrajectory, WindProfile, diagnostics
 from .core.settings import NONE_AS_NAN, SettingsError, check_value, described_fields
 from .core.timebase import ns_to_s, to_ns
 
@@ -228,20 +228,22 @@ def heading_command_from_msg(m):
 
 # ---------------------------------------------------------------------------- diagnostics
 def diagnostic_array(t_s, name, level, message, values: dict, hardware_id="parafoil"):
+    """DiagnosticArray with one status; values follow the core.diagnostics schema of `name`."""
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
     a = DiagnosticArray()
     a.header.stamp = to_stamp(t_s)
     st = DiagnosticStatus(level=bytes([level]), name=name, message=message, hardware_id=hardware_id)
-    st.values = [KeyValue(key=str(k), value=(f"{v:.6g}" if isinstance(v, float) else str(v)))
-                 for k, v in values.items()]
+    st.values = [KeyValue(key=k, value=v) for k, v in diagnostics.encode(name, values)]
     a.status = [st]
     return a
 
 
 def diagnostic_values(a):
+    """Typed values of the first status (core.diagnostics schema)."""
     if not a.status:
         return {}
-    return {kv.key: kv.value for kv in a.status[0].values}
+    st = a.status[0]
+    return diagnostics.decode(st.name, [(kv.key, kv.value) for kv in st.values])
 
 
 # ---------------------------------------------------------------------------- parameters

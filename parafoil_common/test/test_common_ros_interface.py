@@ -60,3 +60,19 @@ def test_a_second_stop_signal_does_not_interrupt_the_close(tmp_path):
     r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     assert marker.read_text() == "ok"
+
+
+def test_diagnostics_round_trip_typed_and_exact():
+    """The schema replaces the old %.6g strings: values come back with their type and every bit."""
+    from parafoil_common.ros_interface import diagnostic_array, diagnostic_values
+    values = {"miss_m": 5.093721199399915, "heading_error_deg": 1e-17, "held_steps": 3, "seed": 1, "t_s": 166.2,
+              "x_m": -0.0, "y_m": float("nan")}
+    back = diagnostic_values(diagnostic_array(1.5, "parafoil/touchdown", 0, "touchdown", values))
+    assert back.keys() == values.keys()
+    for k, v in values.items():
+        assert type(back[k]) is type(v) and (back[k] == v or (math.isnan(v) and math.isnan(back[k]))), k
+    g = diagnostic_values(diagnostic_array(0.0, "parafoil/guidance", 0, "ok", {
+        "new_plan": True, "iteration_times_ms": [0.91, 1.25], "status": "converged"}))
+    assert g == {"new_plan": True, "iteration_times_ms": [0.91, 1.25], "status": "converged"}
+    with pytest.raises(KeyError, match="not in the diagnostics schema"):
+        diagnostic_array(0.0, "parafoil/guidance", 0, "ok", {"typo_key": 1})

@@ -146,7 +146,7 @@ class GuidanceNode(Node):
             values.update(output="heading_cmd", phase=heading_cmd.phase, heading_cmd_rad=heading_cmd.heading_rad)
         if plan is not None:
             values.update(iterations=plan.iterations, solve_time_ms=plan.solve_time_s * 1e3,
-                          iteration_times_ms=",".join(f"{x * 1e3:.2f}" for x in plan.iteration_times_s),
+                          iteration_times_ms=[x * 1e3 for x in plan.iteration_times_s],
                           cost=plan.cost, terminal_miss_m=plan.terminal_miss_m,
                           terminal_heading_error_rad=plan.terminal_heading_error_rad, converged=plan.converged,
                           status=plan.status)
