@@ -182,6 +182,7 @@ def test_in_flight_parameters_take_effect_and_the_others_are_read_only(ros_conte
 def test_recorder_killed_mid_run_leaves_a_complete_bag(ros_context, tmp_path):
     import rclpy
     from nav_msgs.msg import Odometry
+    from parafoil_common.core import NavState
     from parafoil_common.ros_interface import odometry_msg
     bag = tmp_path / "bag"
     env = dict(os.environ, ROS_DOMAIN_ID=str(ros_context.get_domain_id()))
@@ -196,7 +197,7 @@ def test_recorder_killed_mid_run_leaves_a_complete_bag(ros_context, tmp_path):
     assert pub.get_subscription_count() == 1, "recorder never subscribed"
     sent = 300
     for k in range(sent):
-        pub.publish(odometry_msg(0.1 * k, (k, 2.0 * k, 500.0 - k), (1.0, 0.5, -3.0), 0.01 * k, 0.1))
+        pub.publish(odometry_msg(NavState(0.1 * k, (k, 2.0 * k, 500.0 - k), (1.0, 0.5, -3.0), 0.01 * k, 0.1)))
         time.sleep(0.002)
     time.sleep(1.0)                  # let the last messages arrive
     p.send_signal(signal.SIGTERM)    # killed mid-run (SIGTERM, as a process manager would)
@@ -223,6 +224,7 @@ def test_replay_republishes_every_message_with_its_timing(ros_context, tmp_path)
     import rclpy
     from nav_msgs.msg import Odometry
     from parafoil_bringup.core.bag import BagWriter
+    from parafoil_common.core import NavState
     from parafoil_common.ros_interface import odometry_msg, reliable_qos, to_stamp
     from rclpy.serialization import serialize_message
     from rosgraph_msgs.msg import Clock
@@ -233,7 +235,8 @@ def test_replay_republishes_every_message_with_its_timing(ros_context, tmp_path)
     for k in range(n):   # 2 s of bag time
         t = 0.02 * k
         w.write("/clock", serialize_message(Clock(clock=to_stamp(t))), int(t * 1e9))
-        w.write("/parafoil/odom", serialize_message(odometry_msg(t, (k, 0.0, 100.0), (1.0, 0.0, -1.0), 0.0, 0.0)),
+        w.write("/parafoil/odom", serialize_message(odometry_msg(NavState(t, (k, 0.0, 100.0), (1.0, 0.0, -1.0), 0.0,
+                                                                           0.0))),
                 int(t * 1e9))
     w.close()
     node = rclpy.create_node("listener", context=ros_context)

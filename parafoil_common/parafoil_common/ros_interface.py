@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from .core import HeadingCommand, NavState, ReferenceTrajectory, WindProfile, diagnostics
+from .core import HeadingCommand, NavState, ReferenceTrajectory, WindProfile, diagnostics, wire
 from .core.settings import NONE_AS_NAN, SettingsError, check_value, described_fields
 from .core.timebase import ns_to_s, to_ns
 
@@ -82,52 +82,41 @@ def to_stamp(t_s):
     return Time(**_split_ns(ns))
 
 
-def yaw_quaternion(yaw):
+def _quaternion_msg(xyzw):
     from geometry_msgs.msg import Quaternion
-    return Quaternion(x=0.0, y=0.0, z=math.sin(yaw / 2.0), w=math.cos(yaw / 2.0))
+    x, y, z, w = xyzw
+    return Quaternion(x=x, y=y, z=z, w=w)
+
+
+def yaw_quaternion(yaw):
+    return _quaternion_msg(wire.yaw_to_quaternion(yaw))
 
 
 def quaternion_yaw(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-
-
-def rpy_quaternion(roll, pitch, yaw):
-    from geometry_msgs.msg import Quaternion
-    cr, sr = math.cos(roll / 2), math.sin(roll / 2)
-    cp, sp = math.cos(pitch / 2), math.sin(pitch / 2)
-    cy, sy = math.cos(yaw / 2), math.sin(yaw / 2)
-    return Quaternion(w=cr * cp * cy + sr * sp * sy, x=sr * cp * cy - cr * sp * sy,
-                      y=cr * sp * cy + sr * cp * sy, z=cr * cp * sy - sr * sp * cy)
+    return wire.quaternion_to_yaw(q.x, q.y, q.z, q.w)
 
 
 # ---------------------------------------------------------------------------- odometry
-def odometry_msg(t_s, position, velocity_enu, heading, yaw_rate, roll=0.0, pitch=0.0):
-    """nav_msgs/Odometry: pose in map (ENU), twist in base_link (REP-105: child frame)."""
+def odometry_msg(nav: NavState):
+    """nav_msgs/Odometry of a NavState: pose in map (ENU), twist in base_link (REP-105: child frame)."""
     from nav_msgs.msg import Odometry
+    t, position, q, linear, yaw_rate = wire.odometry_fields(nav)
     m = Odometry()
-    m.header.stamp = to_stamp(t_s)
+    m.header.stamp = to_stamp(t)
     m.header.frame_id = WORLD_FRAME
     m.child_frame_id = BODY_FRAME
-    m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z = (float(v) for v in position)
-    m.pose.pose.orientation = rpy_quaternion(roll, pitch, heading)
-    # twist in the child frame, yaw-only rotation (horizontal FLU) is what a GNSS/INS reports here
-    c, s = math.cos(heading), math.sin(heading)
-    vx, vy, vz = (float(v) for v in velocity_enu)
-    m.twist.twist.linear.x = c * vx + s * vy
-    m.twist.twist.linear.y = -s * vx + c * vy
-    m.twist.twist.linear.z = vz
-    m.twist.twist.angular.z = float(yaw_rate)
+    m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z = position
+    m.pose.pose.orientation = _quaternion_msg(q)
+    m.twist.twist.linear.x, m.twist.twist.linear.y, m.twist.twist.linear.z = linear
+    m.twist.twist.angular.z = yaw_rate
     return m
 
 
 def odometry_state(m) -> NavState:
     """NavState (ENU position and velocity, heading, yaw rate) from nav_msgs/Odometry."""
-    p = m.pose.pose.position
-    heading = quaternion_yaw(m.pose.pose.orientation)
-    c, s = math.cos(heading), math.sin(heading)
-    lx, ly = m.twist.twist.linear.x, m.twist.twist.linear.y
-    vel = np.array([c * lx - s * ly, s * lx + c * ly, m.twist.twist.linear.z])
-    return NavState(to_sec(m.header.stamp), np.array([p.x, p.y, p.z]), vel, heading, m.twist.twist.angular.z)
+    p, q, lin = m.pose.pose.position, m.pose.pose.orientation, m.twist.twist.linear
+    return wire.nav_from_odometry_fields(to_sec(m.header.stamp), (p.x, p.y, p.z), (q.x, q.y, q.z, q.w),
+                                         (lin.x, lin.y, lin.z), m.twist.twist.angular.z)
 
 
 # ---------------------------------------------------------------------------- wind profile
@@ -199,7 +188,7 @@ def plan_from_trajectory(m):
     x = np.array([a.translation.x for a in tr])
     y = np.array([a.translation.y for a in tr])
     z = np.array([a.translation.z for a in tr])
-    heading = np.unwrap([quaternion_yaw(a.rotation) for a in tr])
+    heading = np.unwrap([quaternion_yaw(a.rotation) for a in tr])   # = wire.headings_as_received
     rate = np.array([p.velocities[0].angular.z if p.velocities else 0.0 for p in m.points])
     air = np.array([p.velocities[0].linear.x if p.velocities else 0.0 for p in m.points])
     arrays = (t, x, y, z, heading, rate)

@@ -8,22 +8,33 @@ pytest.importorskip("nav_msgs.msg")
 
 
 def test_odometry_round_trip_enu():
+    from parafoil_common.core import NavState
+    from parafoil_common.core.wire import nav_as_received
     from parafoil_common.ros_interface import odometry_msg, odometry_state
-    m = odometry_msg(12.5, (1.0, -2.0, 300.0), (3.0, 4.0, -2.5), 2.5, -0.1, roll=0.2, pitch=0.1)
+    sent = NavState(12.5, np.array([1.0, -2.0, 300.0]), np.array([3.0, 4.0, -2.5]), 2.5, -0.1, 0.2, 0.1)
+    m = odometry_msg(sent)
     nav = odometry_state(m)
     assert nav.t == pytest.approx(12.5) and nav.heading_rad == pytest.approx(2.5)
     assert nav.yaw_rate_rps == pytest.approx(-0.1)
     np.testing.assert_allclose(nav.position_m, (1.0, -2.0, 300.0))
     np.testing.assert_allclose(nav.velocity_mps, (3.0, 4.0, -2.5), atol=1e-12)
     assert (m.header.frame_id, m.child_frame_id) == ("map", "base_link")
+    # what the ROS-free runner feeds its guidance and controller is what a node decodes, bit for bit
+    pre = nav_as_received(sent)
+    assert (pre.t, pre.heading_rad, pre.yaw_rate_rps) == (nav.t, nav.heading_rad, nav.yaw_rate_rps)
+    assert np.array_equal(pre.position_m, nav.position_m) and np.array_equal(pre.velocity_mps, nav.velocity_mps)
 
 
 def test_heading_command_round_trip():
     from parafoil_common.core import HeadingCommand
+    from parafoil_common.core.wire import heading_command_as_received
     from parafoil_common.ros_interface import heading_command_from_msg, heading_command_msg
     for h in np.linspace(-3.1, 3.1, 25):
-        back = heading_command_from_msg(heading_command_msg(HeadingCommand(t=4.2, heading_rad=float(h)), (1, 2, 3)))
+        cmd = HeadingCommand(t=4.2, heading_rad=float(h))
+        back = heading_command_from_msg(heading_command_msg(cmd, (1, 2, 3)))
         assert back.t == pytest.approx(4.2, abs=1e-9)
+        pre = heading_command_as_received(cmd)
+        assert (pre.t, pre.heading_rad) == (back.t, back.heading_rad)
         assert math.remainder(back.heading_rad - h, 2 * math.pi) == pytest.approx(0.0, abs=1e-12)
 
 

@@ -39,4 +39,8 @@ def test_times_cross_ros_bit_identically():
     plan = ScpGuidance().solve(p)
     back = plan_from_trajectory(plan_msgs(plan)[1])
     assert np.array_equal(back.t, plan.t) and np.array_equal(back.x, plan.x) and np.array_equal(back.y, plan.y)
+    from parafoil_common.core.wire import reference_as_received
+    pre = reference_as_received(plan)    # what the ROS-free runner's controller tracks
+    for k in ("t", "x", "y", "z", "heading", "turn_rate", "airspeed"):
+        assert np.array_equal(getattr(pre, k), getattr(back, k)), k
     assert np.array_equal(ros_time_s(plan.t), plan.t)

@@ -105,8 +105,7 @@ class SimNode(Node):
         t = self.sim.t
         self._publish_clock(t)
         # stamped with the measurement time (older than /clock by the navigation latency)
-        self.pub_odom.publish(odometry_msg(nav.t, nav.position_m, nav.velocity_mps, nav.heading_rad, nav.yaw_rate_rps,
-                                           nav.roll_rad, nav.pitch_rad))
+        self.pub_odom.publish(odometry_msg(nav))
         w = self.sim.truth()["wind_mps"]
         v = self._Vec()
         v.header.stamp, v.header.frame_id = to_stamp(t), "map"

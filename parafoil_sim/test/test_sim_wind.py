@@ -55,3 +55,15 @@ def test_gust_axes_follow_the_mean_wind_not_the_vehicle():
         v = su * ((1.0 - math.sqrt(3.0)) * xv[0] + math.sqrt(3.0) * xv[1])
         assert w[1] - 3.0 == pytest.approx(su * wf.lf.xu, abs=1e-12)
         assert w[0] == pytest.approx(v, abs=1e-12)
+
+
+def test_a_drops_random_streams_are_independent_and_reproducible():
+    """Spawned from one SeedSequence: reproducible per seed, distinct per stream and per seed."""
+    from parafoil_sim.core.simulator import RANDOM_STREAMS, random_streams
+    a, b, c = random_streams(7), random_streams(7), random_streams(8)
+    draws = {k: a[k].normal(size=64) for k in RANDOM_STREAMS}
+    for k in RANDOM_STREAMS:
+        assert np.array_equal(draws[k], b[k].normal(size=64))
+        assert not np.array_equal(draws[k], c[k].normal(size=64))
+    corr = np.corrcoef([draws[k] for k in RANDOM_STREAMS])
+    assert np.all(np.abs(corr[np.triu_indices(3, 1)]) < 0.5)

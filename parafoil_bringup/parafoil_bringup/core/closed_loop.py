@@ -11,7 +11,8 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from parafoil_common.core import NavState, WindProfile, landing_errors
+from parafoil_common.core import HeadingCommand, NavState, WindProfile, landing_errors
+from parafoil_common.core.wire import heading_command_as_received, nav_as_received, reference_as_received
 from parafoil_control.core import ControllerGains, TrackingController
 from parafoil_guidance.core import make_guidance
 from parafoil_sim.core.scenario import (
@@ -70,8 +71,9 @@ def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) 
     flags, rec = set(), []
     next_rec = 0.0
     nan_injected = False
+    received = (None, None)    # (guidance output, as the controller node would decode it)
     while sim.touchdown is None and sim.t < scn.max_time_s:
-        used = nav
+        used = nav_as_received(nav)   # exactly what the nodes decode from the odometry message
         if scn.inject_nan_at_s is not None and not nan_injected and nav.t >= scn.inject_nan_at_s:
             used = NavState(nav.t, np.full(3, np.nan), np.full(3, np.inf), float("nan"), nav.yaw_rate_rps)
             nan_injected = True
@@ -79,7 +81,11 @@ def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) 
         new = guidance.step(used, wind)
         if getattr(new, "status", "") == "solver_failure":
             flags.add("solver_failure")
-        cmd = ctrl.follow(used, guidance.output)
+        out = guidance.output
+        if out is not received[0]:
+            received = (out, None if out is None else heading_command_as_received(out)
+                        if isinstance(out, HeadingCommand) else reference_as_received(out))
+        cmd = ctrl.follow(used, received[1])
         if observer is not None:
             observer(nav.t, nav, guidance, sim)
         if not (math.isfinite(cmd.left) and math.isfinite(cmd.right)):  # pragma: no cover - guarded

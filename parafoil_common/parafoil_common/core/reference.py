@@ -17,7 +17,8 @@ class ReferenceSample(NamedTuple):
 @dataclass
 class ReferenceTrajectory:
     """Time-stamped reference; arrays over the N nodes. Heading is continuous (unwrapped);
-    turn_rate (N - 1) is piecewise constant on [t_k, t_k+1); airspeed (N) is for display."""
+    turn_rate (N - 1, or N with an unused last value) is piecewise constant on [t_k, t_k+1);
+    airspeed (N) is for display."""
 
     t: np.ndarray
     x: np.ndarray

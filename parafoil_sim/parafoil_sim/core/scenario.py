@@ -12,7 +12,7 @@ from parafoil_common.core import WindProfile
 from parafoil_common.core.settings import setting
 
 from .environment.wind import TurbulenceSettings, power_law_profile
-from .simulator import InitialState, NavNoise, SimConfig, Simulator
+from .simulator import InitialState, NavNoise, SimConfig, Simulator, random_streams
 from .vehicle import load_vehicle
 
 
@@ -72,7 +72,7 @@ def truth_wind(scn: FlightConditions) -> WindProfile:
 def known_wind(scn: FlightConditions, truth: WindProfile) -> WindProfile:
     if scn.forecast_random_mps == 0.0 and scn.forecast_bias_mps == (0.0, 0.0):
         return truth
-    rng = np.random.default_rng(scn.seed + 104729)
+    rng = random_streams(scn.seed)["forecast"]
     n = truth.altitude_m.size
     # random error correlated over altitude: a random walk smoothed to ~300 m
     noise = rng.normal(0.0, scn.forecast_random_mps, (n, 2))

@@ -52,6 +52,16 @@ class SimConfig:
     seed: int = 0
 
 
+RANDOM_STREAMS = ("turbulence", "navigation", "forecast")
+
+
+def random_streams(seed):
+    """The independent random generators of one drop, spawned from its seed (numpy SeedSequence):
+    turbulence, navigation noise, forecast error. A stream added later leaves the others unchanged."""
+    children = np.random.SeedSequence(seed).spawn(len(RANDOM_STREAMS))
+    return {name: np.random.default_rng(c) for name, c in zip(RANDOM_STREAMS, children)}
+
+
 def enu_to_ned(v):
     """ENU -> NED as Python floats (numpy scalars are ~3x slower in the RK4 hot path)."""
     return (float(v[1]), float(v[0]), -float(v[2]))
@@ -64,10 +74,11 @@ class Simulator:
         self.cfg = config
         self.vehicle = config.vehicle or load_vehicle("snowflake")
         self.model = SixDofModel(self.vehicle)
-        self.wind = WindField(config.wind_profile or WindProfile.calm(), config.turbulence, seed=config.seed)
+        streams = random_streams(config.seed)
+        self.wind = WindField(config.wind_profile or WindProfile.calm(), config.turbulence, seed=streams["turbulence"])
         self.dt = 1.0 / config.truth_rate_hz
         self._wind_every = max(1, int(round(config.truth_rate_hz / config.wind_rate_hz)))
-        self.rng = np.random.default_rng(config.seed + 7919)
+        self.rng = streams["navigation"]
         self.reset()
 
     def reset(self):

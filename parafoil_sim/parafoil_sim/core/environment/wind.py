@@ -124,9 +124,10 @@ class WindField:
     """Steady profile + LF and HF Dryden bands; call step() once per truth step."""
 
     def __init__(self, steady, turbulence: TurbulenceSettings | None = None, seed=0):
+        """seed: an int or a numpy Generator (the simulator passes its turbulence stream)."""
         self.steady = steady
         self.turb = turbulence or TurbulenceSettings()
-        rng = np.random.default_rng(seed)
+        rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
         self.lf = DrydenBand(rng)
         self.hf = DrydenBand(rng, self.turb.hf_length_scale, self.turb.hf_intensity_scale)
         self.gust_enu = np.zeros(3)
