@@ -57,24 +57,25 @@ class EnergyManagementGuidance:
         pos, vel = nav.position_m, nav.velocity_mps
         w = wind(pos[2])
         air = math.hypot(vel[0] - w[0], vel[1] - w[1])
-        h_des = self.heading_command(pos[0], pos[1], pos[2], nav.heading_rad, air, -vel[2], wind(0.0))
+        h_des = self.heading_command(pos[0], pos[1], pos[2], nav.heading_rad, air, -vel[2], wind(0.0),
+                                     self.landing_heading(wind))
         self.output = HeadingCommand(t=nav.t, heading_rad=h_des, phase=self.phase)
         return self.output
 
-    def heading_command(self, x, y, z, heading, airspeed, sink, wind_xy):
-        """Desired heading (rad, ENU) for the current state; updates the phase."""
+    def heading_command(self, x, y, z, heading, airspeed, sink, wind_xy, landing_heading_rad):
+        """Desired heading (rad, ENU) for the current state; updates the phase. The final approach
+        flies the landing heading (into the surface wind, the one rule of parafoil_common)."""
         s = self.s
-        wx, wy = wind_xy
-        wspd = math.hypot(wx, wy)
-        # unit vector the wind blows TO; the final approach flies against it
-        ux, uy = (wx / wspd, wy / wspd) if wspd > 0.3 else (1.0, 0.0)
+        wspd = math.hypot(*wind_xy)
+        # unit vector along which the final approach is laid out downwind of the target
+        ux, uy = -math.cos(landing_heading_rad), -math.sin(landing_heading_rad)
         tx, ty = self.target
         sink = max(sink, 0.3)
         ground_fa = max(airspeed - wspd, 0.5)
         d_fa = ground_fa * s.final_approach_altitude_m / sink
         ftp = (tx + ux * d_fa, ty + uy * d_fa)                        # downwind of the target
         emc = (tx - ux * s.emc_upwind_m, ty - uy * s.emc_upwind_m)     # upwind of the target
-        into_wind = math.atan2(-uy, -ux)
+        into_wind = landing_heading_rad
         if self.phase in ("homing", "energy_management"):
             # altitude needed to reach the FTP (worst case: flying downwind costs the least time)
             d_ftp = math.hypot(ftp[0] - x, ftp[1] - y)

@@ -1,0 +1,49 @@
+"""EM baseline on a kinematic vehicle: the phase sequence, and the final approach into the wind."""
+import math
+
+import numpy as np
+import pytest
+from parafoil_common.core import NavState, WindProfile, landing_heading_rad, wrap_pi
+from parafoil_guidance.core import make_guidance
+
+
+def fly_kinematic(wind, x=-300.0, y=200.0, z=400.0, heading=0.0, airspeed=7.0, sink=3.0, rate=0.3, dt=0.1):
+    """Point mass turning at most `rate` toward the commanded heading; returns (phases, final heading, x, y)."""
+    em = make_guidance("em")
+    phases, w = [], np.array(wind(0.0))
+    t = 0.0
+    while z > 0.0:
+        v = airspeed * np.array([math.cos(heading), math.sin(heading)]) + w
+        cmd = em.step(NavState(t, np.array([x, y, z]), np.array([v[0], v[1], -sink]), heading, 0.0), wind)
+        if not phases or phases[-1] != cmd.phase:
+            phases.append(cmd.phase)
+        heading += float(np.clip(wrap_pi(cmd.heading_rad - heading), -rate * dt, rate * dt))
+        x, y, z, t = x + v[0] * dt, y + v[1] * dt, z - sink * dt, t + dt
+    return phases, heading, x, y, em.landing_heading(wind)
+
+
+@pytest.mark.parametrize("wind_to_deg", [0.0, 120.0, 250.0])
+def test_em_runs_its_phases_and_lands_into_the_wind(wind_to_deg):
+    a = math.radians(wind_to_deg)
+    wind = WindProfile.constant(2.0 * math.cos(a), 2.0 * math.sin(a))
+    phases, heading, x, y, psi_f = fly_kinematic(wind)
+    assert psi_f == pytest.approx(landing_heading_rad(wind)) and psi_f == pytest.approx(wrap_pi(a + math.pi))
+    assert phases[0] == "homing" and phases[-1] == "final_approach"
+    assert phases.index("to_ftp") < phases.index("final_turn") < phases.index("final_approach")
+    assert abs(wrap_pi(heading - psi_f)) < math.radians(30)   # final leg into the wind (crabbing to the target)
+    assert math.hypot(x, y) < 60.0                            # the baseline's accuracy class, not a target
+
+
+def test_em_in_calm_air_lands_on_the_shared_fallback_heading():
+    """One landing-heading rule: in calm air the EM's final approach uses the same fallback as the SCP."""
+    phases, heading, x, y, psi_f = fly_kinematic(WindProfile.calm())
+    assert psi_f == 0.0 and abs(wrap_pi(heading - psi_f)) < math.radians(30)
+
+
+def test_em_ignores_a_non_finite_sample():
+    em = make_guidance("em")
+    wind = WindProfile.constant(1.0, 0.0)
+    good = em.step(NavState(0.0, np.array([-200.0, 0.0, 300.0]), np.array([7.0, 0.0, -3.0]), 0.0, 0.0), wind)
+    phase = em.phase
+    assert em.step(NavState(0.1, np.full(3, np.nan), np.full(3, np.inf), float("nan"), 0.0), wind) is None
+    assert em.output is good and em.phase == phase and em.last_error
