@@ -37,9 +37,10 @@ def _imports(path):
 
 
 def _package_imports(pkg, kind):
-    """Imports of a package's code (kind 'run': the installed module; 'test': test/ and benchmarks/)."""
+    """Imports of a package's code (kind 'run': the installed module and launch files; 'test': test/ and
+    benchmarks/)."""
     base = os.path.join(ROOT, pkg)
-    dirs = [os.path.join(base, pkg)] if kind == "run" else [os.path.join(base, d) for d in ("test", "benchmarks")]
+    dirs = [os.path.join(base, d) for d in ((pkg, "launch") if kind == "run" else ("test", "benchmarks"))]
     found = set()
     for d in dirs:
         for dirpath, _, files in os.walk(d):
