@@ -15,12 +15,11 @@ def test_runner_survives_nan_navigation_sample():
 
 
 def test_fixed_seed_landings_within_the_targets():
-    """Regression guard on fixed seeds of the default campaign (statistics: README campaign table).
-    Light turbulence, seeds 0-19: median miss within the p95 target (15 m; measured 6.6 m) and
-    median heading error within the 10 deg target (measured 5.0 deg), no flags. One seed cannot
-    carry a median: seed 0, the one flight asserted here before, now lands 2.6 m / 12.3 deg after
-    changes that are neutral over 100-600 seeds. Calm air, no navigation noise: within 2 m (measured 0.7 and
-    0.6 m since the energy margin ignores the estimator's still-air gust RMS; 5-10 m before)."""
+    """Regression guard on fixed seeds of the default campaign (the statistics: docs/results.md).
+    Light turbulence, seeds 0-19: median miss within the p95 target (15 m) and median heading error
+    within the 10 deg target, no flags; one seed cannot carry a median, so seed 0 alone gets only
+    the p95 bound. Calm air without navigation noise: within 2 m (the loop itself, with the
+    4-DOF / 6-DOF mismatch, is not what limits the campaign)."""
     from parafoil_bringup.core.campaign import load_campaign, scenario
     runs = [run(scenario(load_campaign(), seed, "scp")) for seed in range(20)]
     assert runs[0]["miss_m"] <= 15.0, runs[0]["miss_m"]      # the single-seed bound this test had

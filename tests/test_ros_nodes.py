@@ -52,9 +52,8 @@ def test_landing_through_ros_matches_ros_free_runner_and_records(ros_context, tm
     assert math.hypot(res["x_m"] - ref["touchdown_x_m"], res["y_m"] - ref["touchdown_y_m"]) <= 1.0
     assert res["held_steps"] == 0                       # lockstep: no command ever missed
     # one flight through ROS: within the closed-loop issue's p95 miss (15 m) and heading (10 deg)
-    # targets, the bounds test_closed_loop.py uses. A single seed cannot show a median: this one
-    # moved from 4.2 to 6.4 m with an SCP change that left the median over 200 seeds at 11.6 vs
-    # 11.8 m (README campaign table for the statistics).
+    # targets, the bounds test_closed_loop.py uses (a single seed cannot show a median; the
+    # statistics are the campaigns' in docs/results.md)
     assert res["miss_m"] <= 15.0 and res["heading_error_deg"] <= 10.0, (res["miss_m"], res["heading_error_deg"])
     assert res["touchdown_vertical_mps"] < 4.0
     # the bag: complete, decodable by both independent readers

@@ -1,6 +1,6 @@
 # Default Monte-Carlo campaign: the defaults of every campaign (core/campaign.py reads this file).
 # [low, high] = uniform; a single number = fixed. Angles in degrees, ENU, target at the origin.
-vehicle: snowflake                 # Yakimenko 2015 Table 5.3 (REFERENCE_NOTES.md)
+vehicle: snowflake                 # Yakimenko 2015 Table 5.3 (docs/reference.md)
 mass_factor: [0.9, 1.1]            # payload mass dispersion; speeds scale with sqrt(wing loading)
 release_altitude_m: [400.0, 600.0] # small-PADS drop heights (Snowflake flight tests: ~300-700 m)
 # release point: a computed air release point upwind of the target, dispersed; 60 deg either side

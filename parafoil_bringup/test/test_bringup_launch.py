@@ -1,6 +1,7 @@
 """The launch file, run against stand-ins for `launch` / `launch_ros` (not installable here):
 it must build, start what `land` starts, with parameter files and executables that exist."""
 import ast
+import configparser
 import importlib.util
 import os
 import sys
@@ -38,9 +39,10 @@ def _stub_modules(monkeypatch):
 
 
 def _entry_points(pkg):
-    tree = ast.parse(open(os.path.join(ROOT, pkg, "setup.py")).read())
-    return {s.value.split("=")[0].strip() for s in ast.walk(tree) if isinstance(s, ast.Constant)
-            and isinstance(s.value, str) and " = " in s.value and ":" in s.value}
+    cfg = configparser.ConfigParser()
+    cfg.read(os.path.join(ROOT, pkg, "setup.cfg"))
+    lines = cfg.get("options.entry_points", "console_scripts", fallback="").strip().splitlines()
+    return {line.split("=")[0].strip() for line in lines if line.strip()}
 
 
 def test_launch_file_starts_what_land_starts(monkeypatch):

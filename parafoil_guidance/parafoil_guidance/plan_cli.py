@@ -1,6 +1,6 @@
 """`ros2 run parafoil_guidance plan --problem P.json [--out S.json]` (also `python -m`).
 
-Plans one trajectory with the SCP guidance and writes the solution JSON (layout in README).
+Plans one trajectory with the SCP guidance and writes the solution JSON (layout: Plan.to_dict).
 Invalid input is a one-line error on stderr and exit code 2.
 """
 import argparse

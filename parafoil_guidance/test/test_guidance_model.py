@@ -14,7 +14,7 @@ def test_time_of_flight_matches_quadrature(z0, r0):
 
 
 def test_public_reference_value():
-    # REFERENCE_NOTES: H = 1200 m, r0 = 7.9 m/s -> tf ~ 156 s (vs 152 s at constant sink)
+    # public SCP implementation (docs/reference.md): H = 1200 m, r0 = 7.9 m/s -> tf ~ 156 s (vs 152 s at constant sink)
     m = DescentModel(z0_m=1200.0, airspeed0_mps=18.5, sink_rate0_mps=7.9)
     assert 1200.0 / 7.9 == pytest.approx(151.9, abs=0.1)
     assert 154.0 < m.time_at_altitude_s(0.0) < 157.0

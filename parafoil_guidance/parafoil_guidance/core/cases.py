@@ -1,7 +1,7 @@
 """Seeded random guidance problems spanning the benchmark envelope (issue 3):
 start distance 0.3-3 km, altitude 300-1500 m, wind 0-8 m/s (with shear), any headings.
 Vehicle speeds: the public SCP implementation's 18.5 m/s / 7.9 m/s, 0.2187 rad/s
-(REFERENCE_NOTES.md, yuliangzhong/6dof_parafoil_simulation)."""
+(yuliangzhong/6dof_parafoil_simulation, docs/reference.md)."""
 import numpy as np
 from parafoil_common.core import WindProfile
 

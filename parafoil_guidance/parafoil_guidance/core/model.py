@@ -3,7 +3,7 @@
 With the lift balancing the weight, rho * V^2 is constant along the descent (paper Sec. 2.3), so
 v(z) = v0 sqrt(rho(z0)/rho(z)) and r(z) = r0 sqrt(rho(z0)/rho(z)), both measured at z0.
 Altitude decreases with dz/dt = -r(z), hence (derived here; the paper's printed form is wrong,
-see REFERENCE_NOTES.md):
+see docs/reference.md):
 
     t(z) = t0 + K [ (1 - c_rho z)^cf - (1 - c_rho z0)^cf ],  cf = c_e/2 + 1,
     K    = sqrt(c_h) / (r0 sqrt(rho(z0)) c_rho cf),

@@ -32,7 +32,7 @@ class Weights:
     eps_h: per m/s of speed slack in the second SCP phase; default (None) 2 * miss * horizon_s,
     which exceeds the most a m/s of slack can buy in terminal miss (horizon_s metres), so the
     slack is always driven out. miss/heading follow the public MATLAB implementation's 100 / 10
-    (REFERENCE_NOTES.md).
+    (docs/reference.md).
     """
 
     miss: float = 100.0
@@ -123,8 +123,7 @@ class GuidanceProblem:
         """Phase-1 eps_h. Larger settles the convex model's cost in fewer iterations (the
         lower-bound half-plane and the ||u|| <= v + eps_h disc bound each step to about
         2 sqrt(v eps_h)), but the flown trajectory (|u| = v) then converges only linearly to it;
-        phase 2 removes the slack. 0.02 v: on the 120 benchmark cases 93 % converge within 35
-        iterations, median 12.5 (84 % at 0.05 v; 98 % at 0.01 v, median 14)."""
+        phase 2 removes the slack. 0.02 v trades the two (docs/results.md, design decisions)."""
         return self.eps_h_mps if self.eps_h_mps is not None else 0.02 * self.airspeed_mps
 
     @classmethod

@@ -12,7 +12,7 @@ eps_h >= 0, eps_h <= eps_max]; SOC(3): terminal miss, terminal heading, speed up
 Only the lower-bound rows of A and the trust-region/defect entries of b change between
 iterations, so the solver is set up once and updated in place (Clarabel ``update``).
 
-Differences from the paper, all documented in README "Guidance":
+Differences from the paper, all documented in docs/method.md:
 * heading term alpha2 ||u_N / v_N - e_f||: smallest at the desired heading (erratum), exact penalty;
 * heading-rate bound rho_k = 2 min(v_k, v_k+1) sin(psidot_max dt_k / 2): the chord of the turn
   psidot_max dt_k on the speed circle (the paper's psidot_max dt_k vt_k is its small-angle form);

@@ -1,7 +1,7 @@
 """Wind: steady profile + Dryden turbulence (MIL-F-8785C), two gust bands, seeded.
 
 Steady part: an altitude table (parafoil_common WindProfile), e.g. from a power-law shear.
-Gusts (MIL-F-8785C, low altitude, h in ft below 1000 ft; REFERENCE_NOTES.md):
+Gusts (MIL-F-8785C, low altitude, h in ft below 1000 ft; docs/reference.md):
   L_w = h, L_u = L_v = h / (0.177 + 0.000823 h)^1.2, sigma_w = 0.1 W20,
   sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4; above 2000 ft L = 1750 ft; between
   1000 and 2000 ft L is interpolated linearly and the intensities are held at their 1000 ft
@@ -14,7 +14,7 @@ is h = V dt / L, x+ = A(h) x + chol(P - A P A^T) n with P the stationary covaria
 stationary std is sigma whatever dt is (the classic mistake is unit-variance noise not scaled
 for dt). The paper's two gust bands: low-frequency/high-amplitude = the MIL-F-8785C filters;
 high-frequency/low-amplitude = the same filters with L/10 and 0.3 sigma (a project choice: the
-paper gives no numbers; documented in README). u is along the horizontal mean wind, v lateral
+paper gives no numbers; documented in docs/method.md). u is along the horizontal mean wind, v lateral
 to it (the low-altitude axes, see WindField.step), w vertical (up positive in ENU output).
 """
 import math

@@ -1,4 +1,4 @@
-# Heavy system (REFERENCE_NOTES.md, "a heavy system (1555 kg, 100 m^2, span 14.3 m) reusing the
+# Heavy system (Yakimenko 2015, via docs/reference.md: "a heavy system (1555 kg, 100 m^2, span 14.3 m) reusing the
 # Snowflake coefficients with CLds 0.21, CDds 0.05"). Geometry/inertia not published there:
 # scaled from Snowflake (Yakimenko 2015 Table 5.3) with k = 14.3 / 1.35 = 10.59:
 # lengths x k, inertia x (m ratio) k^2, apparent mass x k^3, apparent inertia x k^5 (air volume

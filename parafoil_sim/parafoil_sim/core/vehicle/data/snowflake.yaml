@@ -1,5 +1,5 @@
 # Snowflake PADS, Yakimenko (ed.), "Precision Aerial Delivery Systems", AIAA 2015, Table 5.3
-# (values as listed in shared/REFERENCE_NOTES.md) unless a line says otherwise.
+# (values as listed in docs/reference.md) unless a line says otherwise.
 name: snowflake
 mass_kg: 2.4
 span_m: 1.35
@@ -30,7 +30,7 @@ aero:
   Cnp: -0.082
   Cnr: -0.27
   Cnda: 0.0115    # per unit normalised asymmetric brake
-  CLds: 0.21      # symmetric brake: heavy-system values reused (REFERENCE_NOTES, heavy system)
+  CLds: 0.21      # symmetric brake: heavy-system values reused (Yakimenko 2015, heavy system; docs/reference.md)
   CDds: 0.05
 payload:
   drag_area_m2: 0.0   # Table 5.3 coefficients are system-level (identified from flight): no separate payload drag
