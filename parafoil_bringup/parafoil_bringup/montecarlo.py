@@ -104,8 +104,12 @@ def main(argv=None):
         json.dump(summary, f, indent=1)
     from .core.plots import campaign_plots
     campaign_plots(by_g, args.out)
+    nan = float("nan")
     for g in guidances:
-        s = stats[g]
+        s = {k: nan for k in ("median_miss_m", "p95_miss_m", "max_miss_m", "median_heading_error_deg")} | stats[g]
+        s.setdefault("runs_with_flags", 0)
+        if s["crashed_runs"] == args.runs:
+            print(f"montecarlo: {g}: every run raised (see flags in {args.out}/{g}/summary.json)", file=sys.stderr)
         print(f"montecarlo: {g}: median miss (CEP50) {s['median_miss_m']:.1f} m, p95 "
               f"{s['p95_miss_m']:.1f} m, max {s['max_miss_m']:.1f} m, median heading error "
               f"{s['median_heading_error_deg']:.1f} deg, flagged {s['runs_with_flags']}, crashed {s['crashed_runs']}",
@@ -115,11 +119,12 @@ def main(argv=None):
     flat = {"wall_time_s": round(wall, 1)}
     for g in guidances:
         for k in ("median_miss_m", "p95_miss_m", "max_miss_m", "median_heading_error_deg"):
-            flat[f"{g}_{k}"] = round(stats[g][k], 2)
+            flat[f"{g}_{k}"] = round(stats[g].get(k, nan), 2)
+        flat[f"{g}_crashed_runs"] = stats[g]["crashed_runs"]
     if "em_over_scp_median_miss" in stats:
         flat["em_over_scp_median_miss"] = round(stats["em_over_scp_median_miss"], 2)
     print(json.dumps(flat))
-    return 0
+    return 1 if any(stats[g]["crashed_runs"] == args.runs for g in guidances) else 0
 
 
 if __name__ == "__main__":

@@ -89,3 +89,19 @@ def test_scenarios_depend_on_the_seed_only_and_respect_the_ranges():
         sc = scenario(cfg, s, "scp")
         assert 400.0 <= sc.z_m <= 600.0 and 0.5 <= sc.wind_speed_mps <= 3.0
         assert 100.0 - 1e-9 <= (sc.x_m ** 2 + sc.y_m ** 2) ** 0.5 <= 400.0 + 1e-9
+
+
+def test_a_campaign_whose_runs_all_raise_still_writes_its_summary(tmp_path, monkeypatch, capsys):
+    """Every run raising (here: a plant that cannot be built) is a recorded result, not a lost campaign."""
+    import json
+
+    from parafoil_bringup import montecarlo
+
+    def broken(scn):
+        raise RuntimeError("plant exploded")
+    monkeypatch.setattr(montecarlo, "run", broken)
+    rc = montecarlo.main(["--runs", "3", "--jobs", "1", "--guidance", "em", "--out", str(tmp_path), "--no-progress"])
+    assert rc == 1
+    summary = json.load(open(tmp_path / "summary.json"))
+    assert [r["flags"] for r in summary["runs"]] == [["exception: RuntimeError: plant exploded"]] * 3
+    assert json.loads(capsys.readouterr().out.strip().splitlines()[-1])["em_crashed_runs"] == 3

@@ -42,8 +42,13 @@ def campaign_plots(results_by_guidance, out_dir, trajectories=True):
     results_by_guidance: label -> runs (touchdown_x_m, touchdown_y_m, miss_m, trajectory)."""
     colors = {"scp": "tab:blue", "em": "tab:orange"}
     fig, ax = plt.subplots(1, 2, figsize=(12, 5.5))
+    drawn = False
     for i, (g, runs) in enumerate(results_by_guidance.items()):
         colors.setdefault(g, f"C{i + 2}")
+        runs = [r for r in runs if math.isfinite(r["miss_m"])]   # a run that raised has no touchdown
+        if not runs:
+            continue
+        drawn = True
         xy = np.array([[r["touchdown_x_m"], r["touchdown_y_m"]] for r in runs])
         miss = np.array([r["miss_m"] for r in runs])
         ax[0].scatter(xy[:, 0], xy[:, 1], s=6, alpha=0.5, color=colors.get(g), label=f"{g} ({len(runs)} runs)")
@@ -56,13 +61,15 @@ def campaign_plots(results_by_guidance, out_dir, trajectories=True):
     ax[0].set_aspect("equal", "datalim")
     ax[0].set_xlabel("east [m]")
     ax[0].set_ylabel("north [m]")
-    ax[0].legend(fontsize=8)
+    if drawn:
+        ax[0].legend(fontsize=8)
     ax[0].set_title("landing dispersion")
     ax[1].set_xscale("log")
     ax[1].set_xlabel("miss distance [m]")
     ax[1].set_ylabel("CDF")
     ax[1].grid(True, which="both", alpha=0.3)
-    ax[1].legend()
+    if drawn:
+        ax[1].legend()
     ax[1].set_title("miss-distance CDF")
     fig.tight_layout()
     fig.savefig(f"{out_dir}/dispersion_cdf.png", dpi=90)
