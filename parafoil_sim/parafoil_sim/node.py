@@ -172,11 +172,13 @@ class SimNode(Node):
     def _finish(self):
         self.done = True
         self.timer.cancel()
-        pos, vel, head, touched = landing_state(self.sim)
+        land = landing_state(self.sim)
+        pos = land.position_m
         values = {"t_s": float(self.sim.t), "x_m": float(pos[0]), "y_m": float(pos[1]),
-                  **landing_errors(pos, vel, head, self.psi_f), "held_steps": self.held_steps, "seed": self.scn.seed}
+                  **landing_errors(pos, land.velocity_mps, land.heading_rad, self.psi_f),
+                  "held_steps": self.held_steps, "seed": self.scn.seed}
         self._publish_clock(self.sim.t)
-        level, text = (0, "touchdown") if touched else (2, "timeout before touchdown")
+        level, text = (0, "touchdown") if land.touched_down else (2, "timeout before touchdown")
         self.pub_td.publish(diagnostic_array(self.sim.t, "parafoil/touchdown", level, text, values))
         self.result = values
         self.get_logger().info(f"{text} at t={self.sim.t:.1f} s: miss {values['miss_m']:.2f} m, heading error "

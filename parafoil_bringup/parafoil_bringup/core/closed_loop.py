@@ -97,16 +97,17 @@ def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) 
             rec.append([sim.t, *tr["position_m"], tr["heading_rad"], cmd.left, cmd.right, ref[0], ref[1]])
             next_rec += scn.record_every_s
         nav = sim.step(cmd.left, cmd.right, dt)
-    pos, vel, head, touched = landing_state(sim)
-    if not touched:
+    land = landing_state(sim)
+    if not land.touched_down:
         flags.add("timeout")
+    pos, vel, head = land.position_m, land.velocity_mps, land.heading_rad
     hist = guidance.history
     return {
         "seed": scn.seed, "guidance": scn.guidance, **landing_errors(pos, vel, head, psi_f),
         "touchdown_x_m": float(pos[0]), "touchdown_y_m": float(pos[1]),
         "flight_time_s": float(sim.t), "wall_time_s": time.perf_counter() - wall0,
-        "scp_iterations_max": int(max((h[1] for h in hist), default=0)),
-        "solve_time_ms_median": float(np.median([h[2] for h in hist]) * 1e3) if hist else 0.0,
+        "scp_iterations_max": int(max((h.iterations for h in hist), default=0)),
+        "solve_time_ms_median": float(np.median([h.solve_time_s for h in hist]) * 1e3) if hist else 0.0,
         "replans": len(hist), "turn_gain_identified": ctrl.map.k,
         "flags": sorted(flags), "trajectory": rec,
     }

@@ -59,6 +59,17 @@ class ReplanSettings:
                                               "estimator's slow average), held constant over altitude")
 
 
+@dataclass(frozen=True)
+class PlanRecord:
+    """One plan made in flight, for diagnostics and campaign statistics."""
+
+    t_s: float
+    iterations: int
+    solve_time_s: float
+    status: str
+    terminal_miss_m: float
+
+
 class Replanner:
     def __init__(self, settings: ReplanSettings | None = None, scp_settings: ScpSettings | None = None,
                  wind_settings: WindEstimatorSettings | None = None):
@@ -70,7 +81,7 @@ class Replanner:
         self.airspeed = None
         self.sink = None
         self.t_filter = None
-        self.history = []   # plans' diagnostics (iterations, solve time, status)
+        self.history: list[PlanRecord] = []
         self.last_error = ""
 
     @property
@@ -163,7 +174,7 @@ class Replanner:
         plan = self.planner.solve(problem, warm_start=self.plan,
                                   max_iterations=self.s.warm_max_iterations if self.plan is not None else None)
         self.t_last = t
-        self.history.append((t, plan.iterations, plan.solve_time_s, plan.status, plan.terminal_miss_m))
+        self.history.append(PlanRecord(t, plan.iterations, plan.solve_time_s, plan.status, plan.terminal_miss_m))
         if np.all(np.isfinite(plan.x)) and np.all(np.isfinite(plan.turn_rate)):
             self.plan = plan
             return plan

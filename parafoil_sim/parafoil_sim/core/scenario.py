@@ -55,13 +55,22 @@ def conditions_from_parameters(params: dict) -> dict:
     return {field: params[name] for field, name in names if name in params}
 
 
-def landing_state(sim: Simulator):
-    """(position, velocity, heading, touched_down): at touchdown, or the current truth if none yet."""
+@dataclass
+class LandingState:
+    """Where a flight ended: at touchdown, or the current truth if it has not touched down yet."""
+
+    position_m: np.ndarray
+    velocity_mps: np.ndarray
+    heading_rad: float
+    touched_down: bool
+
+
+def landing_state(sim: Simulator) -> LandingState:
     td = sim.touchdown
     if td is not None:
-        return td.position_m, td.velocity_mps, td.heading_rad, True
+        return LandingState(td.position_m, td.velocity_mps, td.heading_rad, True)
     tr = sim.truth()
-    return tr["position_m"], tr["velocity_mps"], tr["heading_rad"], False
+    return LandingState(tr["position_m"], tr["velocity_mps"], tr["heading_rad"], False)
 
 
 def truth_wind(scn: FlightConditions) -> WindProfile:
