@@ -1,6 +1,6 @@
 """rosbag2-compatible MCAP bags without rosbag2 (ROS-free: mcap + the installed .msg files).
 
-Layout (ROS2_NOTES.md, rosbag2 Jazzy): a directory with ``metadata.yaml`` (version 9) and
+Layout (rosbag2 Jazzy, the MCAP storage plugin): a directory with ``metadata.yaml`` (version 9) and
 ``<name>_0.mcap``; MCAP profile ``ros2``; one schema per type named ``pkg/msg/Type`` with
 encoding ``ros2msg`` and the full definition text (root .msg, then each dependency once after a
 line of 80 '=' and ``MSG: pkg/Type``); channels with ``cdr`` messages and metadata
@@ -121,7 +121,7 @@ class BagWriter:
         self.file = f"{self.name}_0.mcap"
         self._f = open(os.path.join(bag_dir, self.file), "wb")
         self._w = Writer(self._f, chunk_size=chunk_size, compression=CompressionType.NONE)
-        self._w.start(profile="ros2", library="parafoil_sim recorder (mcap-python)")
+        self._w.start(profile="ros2", library="parafoil_bringup recorder (mcap-python)")
         self._lock = threading.Lock()
         self.topics = {}       # name -> dict(type, channel, count, qos)
         self._schemas = {}
