@@ -78,7 +78,7 @@ def campaign_plots(results_by_guidance, out_dir, trajectories=True):
         return
     fig, ax = plt.subplots(figsize=(7, 7))
     for g, runs in results_by_guidance.items():
-        for r in runs[:5]:
+        for r in [r for r in runs if r.get("trajectory")][:5]:
             tr = np.asarray(r["trajectory"], dtype=float)
             if len(tr):
                 ax.plot(tr[:, 1], tr[:, 2], color=colors.get(g), lw=0.8, alpha=0.8)
