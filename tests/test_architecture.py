@@ -22,7 +22,7 @@ ALLOWED_SIBLINGS = {
 ROSDEP = {"numpy": "python3-numpy", "scipy": "python3-scipy", "yaml": "python3-yaml", "clarabel": "python3-clarabel",
           "matplotlib": "python3-matplotlib", "mcap": "python3-mcap", "tqdm": "python3-tqdm",
           "pytest": "python3-pytest", "hypothesis": "python3-hypothesis", "cvxpy": "python3-cvxpy",
-          "casadi": "python3-casadi", "dask": "python3-dask", "rosbags": "python3-rosbags",
+          "casadi": "python3-casadi", "dask": "python3-dask", "numba": "python3-numba", "rosbags": "python3-rosbags",
           "mcap_ros2": "python3-mcap-ros2-support"}
 
 

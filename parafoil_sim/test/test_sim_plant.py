@@ -164,3 +164,31 @@ def test_turbulent_flight_depends_smoothly_on_the_commands():
         return np.array(sim.truth()["position_m"])
 
     assert np.linalg.norm(fly(1e-12) - fly(0.0)) < 1e-9
+
+
+@pytest.mark.parametrize("turbulence", ["light", "none"])
+def test_compiled_plant_agrees_with_the_reference_path_over_a_flight(turbulence):
+    """The numba inner loop (core/fast_plant.py) against the pure-Python reference: the same flight
+    to touchdown, with turbulence, shear and changing brakes, to 1e-9 relative at every step."""
+    from parafoil_sim.core import fast_plant
+    from parafoil_sim.core.environment.wind import power_law_profile
+    if not fast_plant.AVAILABLE:
+        pytest.skip("numba not installed")   # pragma: no cover - a declared dependency
+
+    def fly(compiled):
+        sim = Simulator(SimConfig(wind_profile=power_law_profile(3.0, 0.5), initial=InitialState(z_m=150.0),
+                                  turbulence=TurbulenceSettings(level=turbulence), seed=11, compiled=compiled))
+        rows, k = [], 0
+        while sim.touchdown is None and k < 2000:
+            nav = sim.step(0.1 + 0.3 * ((k // 37) % 2), 0.2 + 0.1 * ((k // 23) % 3), 0.1)
+            rows.append([*sim.state, sim.t, *sim.brakes, *sim.wind.gust_enu, *nav.position_m, nav.heading_rad])
+            k += 1
+        td = sim.touchdown
+        return np.array(rows), np.array([td.t, *td.position_m, *td.velocity_mps, td.heading_rad])
+
+    ref, ref_td = fly(False)
+    fast, fast_td = fly(True)
+    assert ref.shape == fast.shape and len(ref) > 300
+    scale = np.maximum(np.abs(ref), 1.0)
+    assert np.max(np.abs(fast - ref) / scale) < 1e-9
+    assert np.max(np.abs(fast_td - ref_td) / np.maximum(np.abs(ref_td), 1.0)) < 1e-9

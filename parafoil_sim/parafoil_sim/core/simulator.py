@@ -50,6 +50,7 @@ class SimConfig:
     truth_rate_hz: float = 100.0
     wind_rate_hz: float = 20.0   # gust filters are discretized exactly: any step keeps their statistics
     seed: int = 0
+    compiled: bool = True        # the numba inner loop (core/fast_plant.py); False: the pure-Python reference
 
 
 RANDOM_STREAMS = ("turbulence", "navigation", "forecast")
@@ -98,6 +99,7 @@ class Simulator:
         self._wind_now = self.wind.current(ini.z_m)
         self._wind_ned = enu_to_ned(self._wind_now)
         self._steps = 0
+        self._kernel = self._setup_kernel()
         return self.nav()
 
     # ------------------------------------------------------------------ truth
@@ -129,11 +131,71 @@ class Simulator:
             left, right = self.command            # a NaN command is ignored (hold last)
         self.command = [float(left), float(right)]
         n = max(1, int(round(duration_s / self.dt)))
+        if self._kernel is not None:
+            self._steps_compiled(n)
+            return self.nav()
         for _ in range(n):
             if self.touchdown is not None:
                 break
             self._substep()
         return self.nav()
+
+    # ------------------------------------------------------------ compiled path
+    def _setup_kernel(self):
+        """Arrays of the numba inner loop (core/fast_plant.py), or None for the reference path."""
+        from . import fast_plant
+        if not (self.cfg.compiled and fast_plant.AVAILABLE):
+            return None
+        m, w, vp = self.model, self.wind, self.vehicle
+        bands = np.array([[b.xu, *b.xv, *b.xw] for b in (w.lf, w.hf)], dtype=float)
+        steady = np.array([w.steady.altitude_m, w.steady.east_mps, w.steady.north_mps], dtype=float)
+        turb = np.array([w.turb.w20_mps, float(w.turb.vertical), w._axis_rad, 0.0, self.dt * self._wind_every,
+                         w.lf.ls, w.lf.ks, w.hf.ls, w.hf.ks])
+        return {"run": fast_plant.run_steps, "bands": bands, "steady": steady, "turb": turb,
+                "noise": np.zeros((2, 1024, 5)), "idx": np.array([1024, 1024], dtype=np.int64),
+                "coef": np.array(m._coef, dtype=float), "rvec": np.array(m._r, dtype=float),
+                "M6": np.array(m._M6), "Minv": np.array(m._Minv),
+                "geo": np.array([m._S, m._b, m._c, m._rig, m._pd], dtype=float), "mg": float(m._mg),
+                "aero": bool(m.aero_enabled),
+                "act": np.array([1.0 - math.exp(-self.dt / vp.actuator_time_constant_s),
+                                 vp.actuator_rate_limit_per_s * self.dt])}
+
+    def _steps_compiled(self, n):
+        k = self._kernel
+        s = np.array(self.state, dtype=float)
+        brakes, command = np.array(self.brakes, dtype=float), np.array(self.command, dtype=float)
+        wind_ned, wind_enu = np.array(self._wind_ned, dtype=float), np.array(self._wind_now, dtype=float)
+        gust = np.array(self.wind.gust_enu, dtype=float)
+        k["turb"][3] = getattr(self, "_rho", 0.0)
+        ints = np.array([self._steps, self._wind_every], dtype=np.int64)
+        left = n
+        while left > 0 and self.touchdown is None:
+            done, frac, why = k["run"](left, self.dt, s, brakes, command, wind_ned, wind_enu, gust, k["steady"],
+                                       k["turb"], k["bands"], k["noise"], k["idx"], ints, k["coef"], k["rvec"],
+                                       k["M6"], k["Minv"], k["geo"], k["mg"], k["aero"], k["act"])
+            for _ in range(done - (1 if why == 1 else 0)):
+                self.t += self.dt                 # one add per step, as the reference path does
+            left -= done
+            if why == 2:                          # gust noise: the same blocks of the same generator
+                for band in (0, 1):
+                    if k["idx"][band] >= k["noise"].shape[1]:
+                        k["noise"][band] = (self.wind.lf if band == 0 else self.wind.hf).rng.standard_normal(
+                            (1024, 5))
+                        k["idx"][band] = 0
+            elif why == 1:
+                self.t += frac * self.dt
+                self.state = s.tolist()
+                self._wind_ned = (float(wind_ned[0]), float(wind_ned[1]), float(wind_ned[2]))
+                tr = self.truth()
+                self.touchdown = Touchdown(self.t, tr["position_m"], tr["velocity_mps"], tr["heading_rad"])
+        self.state = s.tolist()
+        self.brakes = brakes.tolist()
+        self._wind_ned = (float(wind_ned[0]), float(wind_ned[1]), float(wind_ned[2]))
+        self._wind_now = wind_enu.copy()
+        self.wind.gust_enu = gust.copy()
+        self.wind._axis_rad = float(k["turb"][2])
+        self._rho = float(k["turb"][3])
+        self._steps = int(ints[0])
 
     def _substep(self):
         dt = self.dt
