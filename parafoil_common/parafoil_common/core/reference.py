@@ -1,8 +1,15 @@
 """The reference trajectory a guidance hands to the controller (a plan, or one received over ROS)."""
+from bisect import bisect_right
 from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
+
+
+def _lerp(t, t0, dt, y0, y1):
+    """numpy.interp between two nodes, bit for bit: slope (y1 - y0) / dt, then slope (t - t0) + y0."""
+    slope = (y1 - y0) / dt
+    return slope * (t - t0) + y0
 
 
 class ReferenceSample(NamedTuple):
@@ -29,11 +36,23 @@ class ReferenceTrajectory:
     airspeed: np.ndarray
 
     def sample(self, t_s) -> ReferenceSample:
-        """Reference at time t (clamped to the trajectory)."""
-        t = float(np.clip(t_s, self.t[0], self.t[-1]))
-        k = int(np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.t) - 2))
-        return ReferenceSample(float(np.interp(t, self.t, self.x)), float(np.interp(t, self.t, self.y)),
-                               float(np.interp(t, self.t, self.heading)), float(self.turn_rate[k]))
+        """Reference at time t (clamped to the trajectory). numpy.interp's formula in Python floats:
+        the controller samples at every step, and numpy's per-call overhead on scalars was ~12 %
+        of a closed-loop run."""
+        c = self.__dict__.get("_lists")
+        if c is None:
+            c = self.__dict__["_lists"] = (self.t.tolist(), self.x.tolist(), self.y.tolist(), self.heading.tolist(),
+                                           self.turn_rate.tolist())
+        ts, xs, ys, hs, rs = c
+        t = min(max(float(t_s), ts[0]), ts[-1])
+        n = len(ts)
+        k = min(max(bisect_right(ts, t) - 1, 0), n - 2)
+        if t >= ts[-1]:
+            return ReferenceSample(xs[-1], ys[-1], hs[-1], rs[k])
+        j = max(k, 0)
+        dt = ts[j + 1] - ts[j]
+        return ReferenceSample(_lerp(t, ts[j], dt, xs[j], xs[j + 1]), _lerp(t, ts[j], dt, ys[j], ys[j + 1]),
+                               _lerp(t, ts[j], dt, hs[j], hs[j + 1]), rs[k])
 
 
 @dataclass
