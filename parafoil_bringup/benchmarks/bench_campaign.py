@@ -7,7 +7,7 @@ worker: imports and the compiled plant's cache), a second batch with other seeds
 prediction made from the first batch's rate. The predicted wall time of a 50,000-run campaign on
 N cores assumes N workers at the 2-worker efficiency (an assumption beyond N = 2: say what your
 cluster measures). Last line JSON.
-Usage: python parafoil_bringup/benchmarks/bench_campaign.py [--runs 12] [--guidance scp]
+Usage: python parafoil_bringup/benchmarks/bench_campaign.py [--runs 40] [--guidance scp]
 """
 import argparse
 import json
@@ -51,7 +51,8 @@ def _wall(cluster_workers, cfg, guidance, seeds_a, seeds_b):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="bench_campaign", description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=int, default=12, help="runs per batch")
+    ap.add_argument("--runs", type=int, default=40,
+                    help="runs per batch (small batches understate the efficiency: the last runs leave a worker idle)")
     ap.add_argument("--guidance", choices=("scp", "em"), default="scp")
     args = ap.parse_args(argv)
     out = {"runs_per_batch": args.runs, "guidance": args.guidance}
