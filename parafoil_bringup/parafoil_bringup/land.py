@@ -40,7 +40,7 @@ def _latest(runs_dir, run_id):
 GUIDANCE_EXECUTABLES = {"scp": ("guidance_node", "guidance.yaml"), "em": ("em_node", "em.yaml")}
 
 
-def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp"):
+def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp", vehicle=None):
     env = dict(os.environ)
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     env["ROS_DOMAIN_ID"] = str(random.Random(os.getpid() ^ int(time.time())).randint(1, 101))
@@ -64,7 +64,8 @@ def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp"):
     t0 = time.monotonic()
     sim_yaml = os.path.join(_share("parafoil_sim"), "config", "sim.yaml")
     start("sim", "parafoil_sim", "sim_node", "--params-file", sim_yaml,
-          "-p", f"seed:={seed}", "-p", "exit_on_touchdown:=true", "-p", "start_when_subscribers:=3", *extra_sim)
+          "-p", f"seed:={seed}", "-p", "exit_on_touchdown:=true", "-p", "start_when_subscribers:=3",
+          *(("-p", f"vehicle:={vehicle}") if vehicle else ()), *extra_sim)
     rc = None
     try:
         while time.monotonic() - t0 < timeout_s:
@@ -130,8 +131,18 @@ def main(argv=None):
     ap.add_argument("--timeout", type=float, default=300.0, help="wall-time limit of the flight (s)")
     ap.add_argument("--guidance", choices=sorted(GUIDANCE_EXECUTABLES), default="scp",
                     help="scp (guidance_node) or em (em_node, the energy-management baseline)")
+    ap.add_argument("--vehicle", default=None, help="bundled vehicle name or vehicle YAML file (default: sim.yaml's)")
     ap.add_argument("--in-process", action="store_true", help="ROS-free closed loop instead of the node set")
     args = ap.parse_args(argv)
+    if args.vehicle:
+        from parafoil_sim.core.vehicle import VehicleError, bundled_vehicles, load_vehicle, vehicle_path
+        try:
+            load_vehicle(args.vehicle)
+            if args.vehicle not in bundled_vehicles():
+                args.vehicle = vehicle_path(args.vehicle)
+        except VehicleError as e:
+            print(f"land: {e}", file=sys.stderr)
+            return 2
     run_id = (datetime.datetime.now().strftime("%Y%m%d-%H%M%S") + f"-s{args.seed}" +
               ("" if args.guidance == "scp" else f"-{args.guidance}") + ("-noros" if args.in_process else ""))
     out = os.path.join(args.runs_dir, run_id)
@@ -141,7 +152,7 @@ def main(argv=None):
     print(f"land: flying the default mission (parafoil_sim/config/sim.yaml, seed {args.seed}, {args.guidance} "
           f"guidance) through 4 ROS processes; logs and bag in {out}", flush=True)
     w0 = time.monotonic()
-    rc, flight_wall, codes = fly_ros(out, args.seed, args.timeout, guidance=args.guidance)
+    rc, flight_wall, codes = fly_ros(out, args.seed, args.timeout, guidance=args.guidance, vehicle=args.vehicle)
     from .core.bag import BagError
     from .report import report
     try:
@@ -173,7 +184,7 @@ def _land_in_process(args, out, run_id):
     from .core.closed_loop import run, scenario_from_sim_yaml
     from .core.plots import flight_plots
     scn = scenario_from_sim_yaml(os.path.join(_share("parafoil_sim"), "config", "sim.yaml"), seed=args.seed,
-                                 guidance=args.guidance)
+                                 guidance=args.guidance, **({"vehicle": args.vehicle} if args.vehicle else {}))
     res = run(scn)
     flight_plots(res, os.path.join(out, "flight.png"), title=f"ROS-free closed loop, seed {args.seed}")
     summary = {k: v for k, v in res.items() if k != "trajectory"}

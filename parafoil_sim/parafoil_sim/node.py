@@ -17,6 +17,7 @@ from parafoil_common.core.settings import setting
 from parafoil_common.ros_interface import (
     BRAKE_NAMES,
     TOPIC,
+    ParameterError,
     declare_settings,
     diagnostic_array,
     latched_qos,
@@ -31,6 +32,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from .core.scenario import PARAMETER_NAMES, FlightConditions, build_sim, known_wind, landing_state, truth_wind
+from .core.vehicle import VehicleError
 
 
 @dataclass
@@ -59,7 +61,10 @@ class SimNode(Node):
         self.start_subscribers, self.start_timeout_s = st.start_when_subscribers, st.start_timeout_s
         self.truth = truth_wind(self.scn)
         self.known = known_wind(self.scn, self.truth)
-        self.sim = build_sim(self.scn, self.truth)
+        try:
+            self.sim = build_sim(self.scn, self.truth)
+        except VehicleError as e:
+            raise ParameterError(f"parameter 'vehicle': {e}") from None
         self.psi_f = landing_heading_rad(self.known)   # what the report measures the heading error to
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import Vector3Stamped

@@ -1,15 +1,18 @@
-"""`ros2 run parafoil_sim vehicle_tables [--out DIR]`: turn rate vs asymmetric brake and the glide
-polar (symmetric brake sweep) of each bundled vehicle, measured on the 6-DOF plant in still air
-at 300 m; printed as tables and plotted to DIR/vehicle_<name>.png. Last line: JSON."""
+"""`ros2 run parafoil_sim vehicle_tables [--vehicles NAME|PATH ...] [--out DIR]`: turn rate vs
+asymmetric brake and the glide polar (symmetric brake sweep) of each vehicle (bundled names or
+vehicle YAML files), measured on the 6-DOF plant in still air at 300 m; printed as tables and
+plotted to DIR/vehicle_<name>.png (<name>: the file's `name`, else its stem). A bad vehicle file
+is one line and exit code 2. Last line: JSON."""
 import argparse
 import json
 import math
 import os
+import re
 import sys
 
 from .core.environment.wind import TurbulenceSettings
 from .core.simulator import InitialState, SimConfig, Simulator
-from .core.vehicle import load_vehicle
+from .core.vehicle import VehicleError, bundled_vehicles, load_vehicle
 
 
 def steady(vehicle, left, right, settle_s=40.0):
@@ -28,12 +31,21 @@ def main(argv=None):
 
     ap = argparse.ArgumentParser(prog="vehicle_tables", description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="runs/vehicles", help="directory for the PNGs (default runs/vehicles)")
-    ap.add_argument("--vehicles", nargs="+", default=["snowflake", "heavy"])
+    ap.add_argument("--vehicles", nargs="+", default=bundled_vehicles(), help="bundled names or vehicle YAML files")
     args = ap.parse_args(argv)
+    vehicles = {}
+    for spec in args.vehicles:   # every file checked before the (slow) sweeps
+        try:
+            veh = load_vehicle(spec)
+        except VehicleError as e:
+            print(f"vehicle_tables: {e}", file=sys.stderr)
+            return 2
+        stem = os.path.splitext(os.path.basename(spec))[0]
+        name = re.sub(r"[^A-Za-z0-9_.-]+", "_", veh.name if veh.name != "vehicle" else stem)
+        vehicles[name] = veh
     os.makedirs(args.out, exist_ok=True)
     res = {}
-    for name in args.vehicles:
-        veh = load_vehicle(name)
+    for name, veh in vehicles.items():
         brakes = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0]
         turn = [steady(veh, 0.0, b)[0] for b in brakes]
         polar = [steady(veh, b, b)[1:] for b in brakes]

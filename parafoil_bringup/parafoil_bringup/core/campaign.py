@@ -16,6 +16,7 @@ from parafoil_common.core.settings import SettingsError, settings_from_dict
 from parafoil_control.core import ControllerGains
 from parafoil_guidance.core import ReplanSettings
 from parafoil_guidance.core.wind_estimator import WindEstimatorSettings
+from parafoil_sim.core.vehicle import VehicleError, bundled_vehicles, load_vehicle, vehicle_path
 
 from .closed_loop import Scenario
 
@@ -57,7 +58,13 @@ def load_campaign(path=None, overrides=None):
     defaults = _read(config_path(DEFAULT_FILE))
     cfg = copy.deepcopy(defaults)
     if path:
-        cfg.update(_read(path))
+        data = _read(path)
+        v = data.get("vehicle")
+        if isinstance(v, str) and not os.path.isabs(v):   # a vehicle file next to the campaign file
+            beside = os.path.join(os.path.dirname(os.path.abspath(path)), v)
+            if os.path.isfile(beside):
+                data["vehicle"] = beside
+        cfg.update(data)
     if overrides:
         cfg.update(overrides)
     unknown = set(cfg) - set(defaults)
@@ -74,6 +81,12 @@ def load_campaign(path=None, overrides=None):
         cfg[k] = [float(lo_hi[0]), float(lo_hi[1])]
     if cfg["release_altitude_m"][0] <= 20.0:
         raise CampaignError("release_altitude_m must be above 20 m")
+    try:   # a vehicle file is read here, so a bad one is one clear error, not 600 failed runs
+        if cfg["vehicle"] not in bundled_vehicles():
+            cfg["vehicle"] = vehicle_path(cfg["vehicle"])   # absolute: workers may run elsewhere
+        load_vehicle(cfg["vehicle"])
+    except VehicleError as e:
+        raise CampaignError(f"vehicle: {e}") from None
     if cfg["turbulence"] not in TURBULENCE_LEVELS:
         raise CampaignError(f"turbulence must be none|light|moderate|severe (got {cfg['turbulence']!r})")
     for k, settings in _SETTINGS.items():

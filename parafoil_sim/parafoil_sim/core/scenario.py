@@ -22,7 +22,7 @@ class FlightConditions:
     Defaults: the `make land` mission (config/sim.yaml, tested equal), released upwind of the target."""
 
     seed: int = setting(1, "turbulence / navigation noise / forecast error seed", 0, 2 ** 31 - 1)
-    vehicle: str = setting("snowflake", "vehicle parameter set", choices=("snowflake", "heavy"))
+    vehicle: str = setting("snowflake", "vehicle: a bundled name (snowflake, heavy) or a vehicle YAML file")
     mass_factor: float = setting(1.0, "payload mass scale", 0.5, 2.0)
     x_m: float = setting(350.0, "release east of the target (m)", -2e4, 2e4)
     y_m: float = setting(120.0, "release north of the target (m)", -2e4, 2e4)

@@ -1,4 +1,4 @@
 """Vehicle parameter sets (YAML, validated on load)."""
-from .parameters import VehicleParameters, load_vehicle
+from .parameters import VehicleError, VehicleParameters, bundled_vehicles, load_vehicle, vehicle_path
 
-__all__ = ["VehicleParameters", "load_vehicle"]
+__all__ = ["VehicleError", "VehicleParameters", "bundled_vehicles", "load_vehicle", "vehicle_path"]

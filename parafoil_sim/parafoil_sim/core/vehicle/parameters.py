@@ -103,16 +103,31 @@ def parse_vehicle(d, where="vehicle"):
     )
 
 
+def bundled_vehicles():
+    """Names of the vehicle files shipped in vehicle/data/."""
+    return sorted(f[:-5] for f in os.listdir(DATA_DIR) if f.endswith(".yaml"))
+
+
+def vehicle_path(name_or_path):
+    """The YAML file of a bundled vehicle name or of a path; VehicleError if there is none."""
+    if not isinstance(name_or_path, str) or not name_or_path:
+        raise VehicleError(f"vehicle must be a bundled name or a YAML path (got {name_or_path!r})")
+    if name_or_path in bundled_vehicles():
+        return os.path.join(DATA_DIR, f"{name_or_path}.yaml")
+    if os.path.isfile(name_or_path):
+        return os.path.abspath(name_or_path)
+    raise VehicleError(f"vehicle '{name_or_path}' is neither a bundled vehicle ({', '.join(bundled_vehicles())}) "
+                       "nor a file")
+
+
 def load_vehicle(name_or_path="snowflake"):
-    """Load a bundled vehicle by name ('snowflake', 'heavy') or a YAML file path."""
-    path = name_or_path
-    if not os.path.exists(path):
-        path = os.path.join(DATA_DIR, f"{name_or_path}.yaml")
-    if not os.path.exists(path):
-        raise VehicleError(f"vehicle '{name_or_path}' not found (bundled: snowflake, heavy)")
+    """Load a bundled vehicle by name (see bundled_vehicles()) or a YAML file of the same schema."""
+    path = vehicle_path(name_or_path)
     try:
         with open(path) as f:
             d = yaml.safe_load(f)
+    except (OSError, UnicodeDecodeError) as e:
+        raise VehicleError(f"{path}: cannot read: {e}") from None
     except yaml.YAMLError as e:
-        raise VehicleError(f"{path}: invalid YAML: {e}") from None
+        raise VehicleError(f"{path}: invalid YAML: {' '.join(str(e).split())}") from None
     return parse_vehicle(d, where=os.path.basename(path))
