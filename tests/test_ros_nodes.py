@@ -261,3 +261,28 @@ def test_replay_republishes_every_message_with_its_timing(ros_context, tmp_path)
     assert len(clocks) >= n - 5
     span = got[-1][0] - got[0][0]
     assert 0.8 <= span <= 2.0   # 1.98 s of bag time at x2 = ~1 s
+
+
+def test_a_target_out_of_range_or_not_finite_is_rejected_with_a_diagnostic(ros_context):
+    from geometry_msgs.msg import PointStamped
+    from parafoil_control.node import ControlNode
+    from parafoil_guidance.node import GuidanceNode
+    g, c = GuidanceNode(context=ros_context), ControlNode(context=ros_context)
+    try:
+        for x, y in ((float("nan"), 0.0), (1e9, 0.0), (0.0, -float("inf"))):
+            m = PointStamped()
+            m.point.x, m.point.y = x, y
+            g._on_target(m)
+            c._on_target(m)
+            assert (g.guidance.s.target_x_m, g.guidance.s.target_y_m) == (0.0, 0.0)
+            assert c.target == [0.0, 0.0]
+            assert "target rejected" in g.guidance.last_error
+        m = PointStamped()
+        m.point.x, m.point.y = 120.0, -40.0
+        g._on_target(m)
+        c._on_target(m)
+        assert (g.guidance.s.target_x_m, g.guidance.s.target_y_m) == (120.0, -40.0) and c.target == [120.0, -40.0]
+    finally:
+        g.close()
+        g.destroy_node()
+        c.destroy_node()

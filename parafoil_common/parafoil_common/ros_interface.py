@@ -289,6 +289,14 @@ def declare_settings(node, cls, names=None, prefix="", only=None, on_change=None
     return obj
 
 
+def target_from_msg(msg, settings_cls):
+    """(x, y) of a geometry_msgs/PointStamped target, checked against the target_x_m / target_y_m
+    fields of settings_cls (the same range as the parameters); SettingsError says why not."""
+    fields = {f.name: f for f in described_fields(settings_cls)}
+    return (check_value(fields["target_x_m"], msg.point.x, "target.x"),
+            check_value(fields["target_y_m"], msg.point.y, "target.y"))
+
+
 def _apply_settings(node, params):
     from rcl_interfaces.msg import SetParametersResult
     updates = []

@@ -16,7 +16,7 @@ import time
 from dataclasses import dataclass
 
 from parafoil_common.core import TIME_TOLERANCE_S, HeadingCommand
-from parafoil_common.core.settings import setting
+from parafoil_common.core.settings import SettingsError, setting
 from parafoil_common.ros_interface import (
     BRAKE_NAMES,
     TOPIC,
@@ -29,6 +29,7 @@ from parafoil_common.ros_interface import (
     plan_from_trajectory,
     reliable_qos,
     run_node,
+    target_from_msg,
     to_sec,
     to_stamp,
 )
@@ -92,8 +93,10 @@ class ControlNode(Node):
         self.target = [self.settings.target_x_m, self.settings.target_y_m]
 
     def _on_target(self, msg):
-        if math.isfinite(msg.point.x) and math.isfinite(msg.point.y):
-            self.target = [float(msg.point.x), float(msg.point.y)]
+        try:
+            self.target = list(target_from_msg(msg, ControlNodeSettings))
+        except SettingsError as e:
+            self.get_logger().error(f"control: target ignored: {e}")
 
     def _on_traj(self, msg):
         plan = plan_from_trajectory(msg)

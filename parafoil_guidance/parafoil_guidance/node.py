@@ -9,13 +9,12 @@ stay responsive while it solves; only the newest navigation sample is kept.
 Every processed sample is acknowledged by a diagnostics message with the sample's stamp (the
 controller uses it to act on the newest plan in lockstep runs).
 """
-import math
 import threading
 import time
 from dataclasses import dataclass
 
 from parafoil_common.core import HeadingCommand
-from parafoil_common.core.settings import setting
+from parafoil_common.core.settings import SettingsError, setting
 from parafoil_common.ros_interface import (
     TOPIC,
     declare_settings,
@@ -26,6 +25,7 @@ from parafoil_common.ros_interface import (
     plan_msgs,
     reliable_qos,
     run_node,
+    target_from_msg,
     wind_profile_from_msg,
 )
 from rclpy.node import Node
@@ -90,9 +90,13 @@ class GuidanceNode(Node):
             self.guidance.set_target(self.guidance.s.target_x_m, self.guidance.s.target_y_m)
 
     def _on_target(self, msg):
-        x, y = msg.point.x, msg.point.y
-        if not (math.isfinite(x) and math.isfinite(y)):
-            self.get_logger().error("guidance: non-finite target ignored")
+        try:
+            x, y = target_from_msg(msg, type(self.guidance.s))
+        except SettingsError as e:
+            self.get_logger().error(f"guidance: target ignored: {e}")
+            # reported with the next sample's diagnostics: a message stamped with the target's own
+            # stamp would read as a lockstep acknowledgement
+            self.guidance.last_error = f"target rejected: {e}"
             return
         self.guidance.set_target(x, y)   # the SCP replans at the next sample
         self.get_logger().info(f"guidance: new target ({x:.1f}, {y:.1f}) m")

@@ -11,6 +11,7 @@ one (``close``) writes the summary, footer and the final metadata.yaml.
 import json
 import os
 import re
+import struct
 import threading
 
 import yaml
@@ -216,7 +217,8 @@ def read_bag(bag_dir):
         return out
     except BagError:
         raise
-    except (McapError, ValueError, EOFError, OSError, KeyError, IndexError) as e:
+    except (McapError, ValueError, EOFError, OSError, KeyError, IndexError, struct.error) as e:
+        # (struct.error: a file shorter than the 8-byte magic; found by the fuzz suite)
         # count what a sequential read still gets, to make the message useful
         n = 0
         try:
