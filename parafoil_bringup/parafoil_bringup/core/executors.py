@@ -31,8 +31,8 @@ def run_local(fn, jobs, workers, on_failure):
         try:
             while pending or running:
                 while pending and len(running) < workers:
-                    job = pending.pop()
-                    running[ex.submit(fn, job)] = job
+                    fut = ex.submit(fn, pending[-1])   # raises BrokenProcessPool on a broken pool:
+                    running[fut] = pending.pop()       # the job then stays pending
                 done, _ = wait(running, return_when=FIRST_COMPLETED)
                 for fut in done:
                     result = fut.result()          # BrokenProcessPool when a worker died
