@@ -16,8 +16,11 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EXAMPLE = json.load(open(os.path.join(ROOT, "parafoil_guidance", "config", "example_problem.json")))
 SNOWFLAKE = yaml.safe_load(open(os.path.join(ROOT, "parafoil_sim", "parafoil_sim", "core", "vehicle", "data",
                                              "snowflake.yaml")))
-FUZZ = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
-                                                                      HealthCheck.function_scoped_fixture])
+# CI: 60 derandomized examples per interface (reproducible, a few seconds); PARAFOIL_FUZZ_EXAMPLES=N
+# explores N random examples each (how the suite was shaken out before it went into CI)
+_N = int(os.environ.get("PARAFOIL_FUZZ_EXAMPLES", "60"))
+FUZZ = settings(max_examples=_N, deadline=None, derandomize="PARAFOIL_FUZZ_EXAMPLES" not in os.environ,
+                suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 
 hostile_numbers = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-10 ** 30, 10 ** 30),
                             st.sampled_from([0, -0.0, 1e-300, -1e-300, 1e300, -1e300, 2 ** 63, True, False]))

@@ -50,6 +50,8 @@ def test_ros2_run_forwards_exit_code(tmp_path):
     (lambda d: d["initial"].update(z=float("nan")), "finite"),
     (lambda d: d.update(sink_rate_mps=-1.0), "sink_rate_mps must be positive"),
     (lambda d: d.update(nodes=2), "nodes must be an integer >= 3"),
+    (lambda d: d.update(nodes=100000), "nodes must be an integer >= 3 and <= 200"),
+    (lambda d: d.update(airspeed_mps=1000.0), "implausible vehicle"),
     (lambda d: d["target"].update(z=10.0), "differs from final_altitude_m"),
 ])
 def test_plan_command_rejects_bad_input(tmp_path, mutate, msg):

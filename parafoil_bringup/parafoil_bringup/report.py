@@ -91,9 +91,9 @@ def plot(path_png, summary, t, pos, cmd, plans, solves, title=""):
     if len(cmd):
         ax[1, 0].plot(cmd[:, 0], cmd[:, 1], label="left")
         ax[1, 0].plot(cmd[:, 0], cmd[:, 2], label="right")
+        ax[1, 0].legend(fontsize=8)
     ax[1, 0].set_xlabel("t [s]")
     ax[1, 0].set_ylabel("brake command [0..1]")
-    ax[1, 0].legend(fontsize=8)
     ax[1, 0].set_title("brakes")
     if solves:
         s = np.array([[x[0], x[1], x[2]] for x in solves])

@@ -15,6 +15,19 @@ from parafoil_common.core import WindProfile
 FINAL_APPROACH_TURN_RATE_RPS = 0.1
 
 
+# Sanity bounds of a problem (physical plausibility and solver size, not tuning): a value outside
+# them is an input error, not a plan. Nodes: the replanner's parameter range.
+NODES_RANGE = (3, 200)
+MAX_AIRSPEED_MPS = 100.0
+MAX_SINK_RATE_MPS = 50.0
+MAX_TURN_RATE_RPS = 3.0
+MAX_ALTITUDE_M = 11000.0       # the troposphere: the density law (1 - c_rho z)^c_e holds (US-1976 tropopause)
+MAX_DISTANCE_M = 1e6           # |x|, |y| of the vehicle and the target (ENU m)
+MIN_SPEED_MPS = 0.01           # airspeed and sink rate: below, times of flight overflow the ns grid
+MIN_DESCENT_M = 0.1            # z_m above final_altitude_m: less leaves no step to plan
+MAX_ABS_TIME_S = 1e9           # |t0_s|: within the int64 ns grid of ROS stamps
+
+
 class ProblemError(ValueError):
     """Invalid guidance problem (bad or missing input)."""
 
@@ -93,6 +106,24 @@ class GuidanceProblem:
             finite("turn_rate_rps", self.turn_rate_rps)
         if self.airspeed_mps <= 0:
             raise ProblemError("airspeed_mps must be positive")
+        if 0 < self.airspeed_mps < MIN_SPEED_MPS or 0 < self.sink_rate_mps < MIN_SPEED_MPS:
+            raise ProblemError(f"airspeed_mps and sink_rate_mps must be >= {MIN_SPEED_MPS} m/s (got "
+                               f"{self.airspeed_mps}, {self.sink_rate_mps})")
+        if abs(self.t0_s) > MAX_ABS_TIME_S:
+            raise ProblemError(f"t0_s must be within {MAX_ABS_TIME_S:.0e} s (got {self.t0_s})")
+        if self.z_m - self.final_altitude_m < MIN_DESCENT_M and self.z_m > self.final_altitude_m:
+            raise ProblemError(f"initial altitude {self.z_m} m must be at least {MIN_DESCENT_M} m above the final "
+                               f"altitude {self.final_altitude_m} m")
+        if not (self.z_m <= MAX_ALTITUDE_M and self.final_altitude_m >= -500.0):
+            raise ProblemError(f"altitudes must be in [-500, {MAX_ALTITUDE_M}] m, where the density law holds "
+                               f"(got z_m {self.z_m}, final_altitude_m {self.final_altitude_m})")
+        if max(abs(self.x_m), abs(self.y_m), abs(self.target_x_m), abs(self.target_y_m)) > MAX_DISTANCE_M:
+            raise ProblemError(f"positions must be within {MAX_DISTANCE_M:.0f} m of the origin")
+        if self.airspeed_mps > MAX_AIRSPEED_MPS or self.sink_rate_mps > MAX_SINK_RATE_MPS or \
+                self.max_turn_rate_rps > MAX_TURN_RATE_RPS:
+            raise ProblemError(f"implausible vehicle: airspeed_mps must be <= {MAX_AIRSPEED_MPS}, sink_rate_mps <= "
+                               f"{MAX_SINK_RATE_MPS}, max_turn_rate_rps <= {MAX_TURN_RATE_RPS} (got "
+                               f"{self.airspeed_mps}, {self.sink_rate_mps}, {self.max_turn_rate_rps})")
         if self.sink_rate_mps <= 0:
             raise ProblemError("sink_rate_mps must be positive (sink rate is positive down)")
         if self.max_turn_rate_rps <= 0:
@@ -100,8 +131,10 @@ class GuidanceProblem:
         if self.final_approach_s < 0 or not 0 < self.final_approach_turn_rate_rps <= self.max_turn_rate_rps:
             raise ProblemError("final_approach_s must be >= 0 and final_approach_turn_rate_rps in "
                                "(0, max_turn_rate_rps]")
-        if not isinstance(self.nodes, int) or self.nodes < 3:
-            raise ProblemError(f"nodes must be an integer >= 3 (got {self.nodes!r})")
+        if not isinstance(self.nodes, int) or isinstance(self.nodes, bool) or not \
+                NODES_RANGE[0] <= self.nodes <= NODES_RANGE[1]:
+            raise ProblemError(f"nodes must be an integer >= {NODES_RANGE[0]} and <= {NODES_RANGE[1]} "
+                               f"(got {self.nodes!r})")
         if self.z_m <= self.final_altitude_m:
             raise ProblemError(f"initial altitude {self.z_m} m must be above final altitude "
                                f"{self.final_altitude_m} m")

@@ -86,6 +86,9 @@ def parse_vehicle(d, where="vehicle"):
         raise VehicleError(f"{where}.aero: CD0 must be > 0")
     act = d.get("actuator") or {}
     payload = d.get("payload") or {}
+    for key, sub in (("actuator", act), ("payload", payload)):
+        if not isinstance(sub, dict):
+            raise VehicleError(f"{where}: '{key}' must be a mapping (got {sub!r})")
     trim = d.get("published_trim_airspeed_mps")
     return VehicleParameters(
         name=str(d.get("name", "vehicle")),
@@ -99,7 +102,8 @@ def parse_vehicle(d, where="vehicle"):
         if "drag_area_m2" in payload else 0.0,
         actuator_time_constant_s=_num(act, "time_constant_s", where + ".actuator", positive=True),
         actuator_rate_limit_per_s=_num(act, "rate_limit_per_s", where + ".actuator", positive=True),
-        published_trim_airspeed_mps=None if trim is None else float(trim),
+        published_trim_airspeed_mps=None if trim is None else _num(d, "published_trim_airspeed_mps", where,
+                                                                   positive=True),
     )
 
 
@@ -116,7 +120,7 @@ def vehicle_path(name_or_path):
         return os.path.join(DATA_DIR, f"{name_or_path}.yaml")
     if os.path.isfile(name_or_path):
         return os.path.abspath(name_or_path)
-    raise VehicleError(f"vehicle '{name_or_path}' is neither a bundled vehicle ({', '.join(bundled_vehicles())}) "
+    raise VehicleError(f"vehicle {name_or_path!r} is neither a bundled vehicle ({', '.join(bundled_vehicles())}) "
                        "nor a file")
 
 
