@@ -140,7 +140,7 @@ class GuidanceNode(Node):
             self.pub_path.publish(path)
             msg = (f"plan {self.plans} at t={t:.1f} s z={pos[2]:.0f} m: {plan.iterations} it, "
                    f"{plan.solve_time_s * 1e3:.1f} ms, miss {plan.terminal_miss_m:.1f} m, {plan.status}")
-            if plan.status in ("converged", "max_iterations"):
+            if plan.status in ("converged", "max_iterations", "unreachable"):
                 self.get_logger().info(msg, throttle_duration_sec=10.0)
             else:
                 self.get_logger().warning(msg)
@@ -153,7 +153,7 @@ class GuidanceNode(Node):
                           iteration_times_ms=[x * 1e3 for x in plan.iteration_times_s],
                           cost=plan.cost, terminal_miss_m=plan.terminal_miss_m,
                           terminal_heading_error_rad=plan.terminal_heading_error_rad, converged=plan.converged,
-                          status=plan.status)
+                          status=plan.status, reachable_miss_lower_bound_m=plan.reachable_miss_lower_bound_m)
         if self.guidance.last_error:
             values["last_error"] = self.guidance.last_error
             self.guidance.last_error = ""

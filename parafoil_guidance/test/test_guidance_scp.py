@@ -123,9 +123,37 @@ def test_far_upwind_target_gives_minimum_miss_plan():
     v = m.airspeed_mps(m.altitude_at_time_m(t))
     psi = np.maximum(math.pi / 2 - 0.2187 * t, 0.0)
     best_x = np.trapezoid(v * np.cos(psi) - 8.0, t)
-    assert plan.status in ("converged", "max_iterations", "time_budget")
+    assert plan.status == "unreachable"
+    # the reachable-set bound: 6000 m minus the straight flight into the wind without the turn
+    straight = np.trapezoid(v - 8.0, t)
+    assert plan.reachable_miss_lower_bound_m == pytest.approx(6000 - straight, rel=1e-6)
     assert plan.terminal_miss_m == pytest.approx(6000 - plan.x[-1], rel=1e-3, abs=1.0)
     assert 6000 - plan.terminal_miss_m > 0.995 * best_x
+
+
+def test_no_plan_beats_the_reachable_set_bound_and_reachable_targets_have_none():
+    """Invariant: a flown (feasible) plan ends in the reachable set, so its miss is >= the bound;
+    wind above the airspeed makes a target downwind-but-near unreachable, said by the status."""
+    rng = np.random.default_rng(21)
+    for _ in range(30):
+        problem = random_problem(rng)
+        plan = PLANNER.solve(problem)
+        assert plan.terminal_miss_m >= plan.reachable_miss_lower_bound_m - 1e-6
+        assert (plan.status == "unreachable") == (plan.reachable_miss_lower_bound_m > 1.0 and
+                                                 plan.terminal_miss_m > 1.0)
+    plan = PLANNER.solve(reachable_problem(np.random.default_rng(4)))
+    assert plan.reachable_miss_lower_bound_m == 0.0 and plan.status == "converged"
+    # 30 m/s wind, 18.5 m/s airspeed, released 100 m upwind... of a target it is blown past
+    storm = GuidanceProblem(x_m=-100.0, y_m=0.0, z_m=1000.0, heading_rad=0.0, target_x_m=0.0, target_y_m=0.0,
+                            target_heading_rad=math.pi, airspeed_mps=18.5, sink_rate_mps=7.9, max_turn_rate_rps=0.3,
+                            wind=WindProfile.constant(30.0, 0.0))
+    plan = PLANNER.solve(storm)
+    m = DescentModel(1000.0, 18.5, 7.9)
+    t = np.linspace(0, float(m.time_at_altitude_s(0.0)), 20001)
+    path = np.trapezoid(m.airspeed_mps(m.altitude_at_time_m(t)), t)
+    assert plan.status == "unreachable"
+    assert plan.reachable_miss_lower_bound_m == pytest.approx(-100.0 + 30.0 * t[-1] - path, rel=1e-4)
+    assert plan.terminal_miss_m >= plan.reachable_miss_lower_bound_m
 
 
 def test_warm_start_replan_is_fast_and_consistent():

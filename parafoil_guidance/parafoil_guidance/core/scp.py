@@ -36,6 +36,14 @@ from .model import GL_NODES, DescentModel
 from .problem import GuidanceProblem
 
 
+def reachable_miss_bound_m(disc) -> float:
+    """Least miss any trajectory can have: the air mass carries the vehicle by the integrated wind,
+    and its own path has the length of the integrated airspeed, so the end point lies in the disc of
+    that radius about the drifted start (the turn-rate bound only shrinks the set)."""
+    drift = disc.x0 + disc.W.sum(axis=0)
+    return max(0.0, float(np.hypot(*(disc.target - drift))) - float(disc.vq_w.sum()))
+
+
 def first_turn_rad(problem):
     """Heading change, the shorter way round (+ left), onto the bearing to the target."""
     to_target = math.atan2(problem.target_y_m - problem.y_m, problem.target_x_m - problem.x_m)
@@ -69,6 +77,8 @@ class Plan(ReferenceTrajectory):
     target_x_m: float = 0.0
     target_y_m: float = 0.0
     target_heading_rad: float | None = None
+    # no trajectory of the 4-DOF model can end closer to the target than this (see reachable_miss_bound_m)
+    reachable_miss_lower_bound_m: float = 0.0
 
     def to_dict(self):
         arr = {k: getattr(self, k).tolist() for k in ("t", "x", "y", "z", "heading", "turn_rate")}
@@ -76,7 +86,8 @@ class Plan(ReferenceTrajectory):
                    iteration_times_s=list(self.iteration_times_s), cost=self.cost,
                    terminal_miss_m=self.terminal_miss_m,
                    terminal_heading_error_rad=self.terminal_heading_error_rad,
-                   converged=self.converged, status=self.status)
+                   converged=self.converged, status=self.status,
+                   reachable_miss_lower_bound_m=self.reachable_miss_lower_bound_m)
         return arr
 
 
@@ -411,17 +422,26 @@ class ScpGuidance:
         cap = self._iteration_cap(max_iterations)
         plan = self._solve(problem, warm_start, cap)
         if warm_start is not None or plan.terminal_miss_m <= st.reach_m:
-            return plan
+            return self._verdict(plan)
         turn = first_turn_rad(problem)
         left, time_left = cap - plan.iterations, st.time_budget_s - plan.solve_time_s
         if abs(turn) <= 0.5 * math.pi or left < 1 or time_left <= 0.0:
-            return plan
+            return self._verdict(plan)
         other = self._solve(problem, None, left, turn_sign=-math.copysign(1.0, turn), time_budget_s=time_left)
         best = other if other.cost < plan.cost else plan
         best.iterations = plan.iterations + other.iterations
         best.solve_time_s = plan.solve_time_s + other.solve_time_s
         best.iteration_times_s = list(plan.iteration_times_s) + list(other.iteration_times_s)
-        return best
+        return self._verdict(best)
+
+    def _verdict(self, plan):
+        """Status `unreachable` when the reachable-set bound itself misses the target: the plan is
+        the best one found, and the bound says how far from the target any plan must end."""
+        reach = self.settings.reach_m
+        if plan.status != "solver_failure" and plan.reachable_miss_lower_bound_m > reach and \
+                plan.terminal_miss_m > reach:
+            plan.status = "unreachable"
+        return plan
 
     def _iteration_cap(self, max_iterations):
         """SCP iterations allowed: the settings' cap unless overridden (at least 1)."""
@@ -562,4 +582,5 @@ class ScpGuidance:
                     iterations=iters, solve_time_s=elapsed, iteration_times_s=iter_times,
                     cost=float(cost), terminal_miss_m=float(miss), terminal_heading_error_rad=head_err,
                     converged=converged, status=status, target_x_m=problem.target_x_m,
-                    target_y_m=problem.target_y_m, target_heading_rad=problem.target_heading_rad)
+                    target_y_m=problem.target_y_m, target_heading_rad=problem.target_heading_rad,
+                    reachable_miss_lower_bound_m=reachable_miss_bound_m(disc))
