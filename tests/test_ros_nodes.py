@@ -286,3 +286,15 @@ def test_a_target_out_of_range_or_not_finite_is_rejected_with_a_diagnostic(ros_c
         g.close()
         g.destroy_node()
         c.destroy_node()
+
+
+def test_the_node_set_rides_through_a_lossy_navigation_link(ros_context):
+    """nav_drop_rate 0.2: a fifth of the odometry never arrives; the sim holds the last command for
+    those samples and the guidance and controller fly on what they get, to touchdown."""
+    from parafoil_bringup.compose import fly
+    res = fly(ros_context, sim_params={"seed": 4, "initial_z_m": 250.0, "nav_drop_rate": 0.2}, timeout_wall_s=240.0)
+    assert res is not None, "no touchdown with a lossy link"
+    steps = res["t_s"] * 10.0
+    assert 0.15 * steps < res["nav_dropped"] < 0.25 * steps
+    assert res["held_steps"] == 0          # a lost sample never stalls the lockstep
+    assert math.isfinite(res["miss_m"]) and res["miss_m"] < 60.0 and res["touchdown_vertical_mps"] < 4.0

@@ -1,5 +1,5 @@
 # control_node parameters: core.ControllerGains, node.ControlNodeSettings.
-# Every value is its settings dataclass default (the one home of defaults; tests/test_settings.py checks).
+# Every value is its settings dataclass default (the one home of defaults; tests/test_ros_nodes.py checks).
 parafoil_control:
   ros__parameters:
     # ControllerGains

@@ -1,5 +1,5 @@
 # em_node parameters (energy-management baseline): core.EmSettings, node.GuidanceNodeSettings.
-# Every value is its settings dataclass default (the one home of defaults; tests/test_settings.py checks).
+# Every value is its settings dataclass default (the one home of defaults; tests/test_ros_nodes.py checks).
 parafoil_guidance:
   ros__parameters:
     # EmSettings

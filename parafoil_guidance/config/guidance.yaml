@@ -1,5 +1,5 @@
 # guidance_node parameters (SCP guidance): core.ReplanSettings, core.ScpSettings, node.GuidanceNodeSettings.
-# Every value is its settings dataclass default (the one home of defaults; tests/test_settings.py checks).
+# Every value is its settings dataclass default (the one home of defaults; tests/test_ros_nodes.py checks).
 parafoil_guidance:
   ros__parameters:
     # ReplanSettings

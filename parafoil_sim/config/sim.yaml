@@ -1,10 +1,10 @@
 # sim_node parameters: the default mission of `make land` (core.scenario.FlightConditions, ENU, SI, target at the origin) and node.SimNodeSettings.
-# Every value is its settings dataclass default (the one home of defaults; tests/test_settings.py checks).
+# Every value is its settings dataclass default (the one home of defaults; tests/test_ros_nodes.py checks).
 parafoil_sim:
   ros__parameters:
     # FlightConditions
     seed: 1  # turbulence / navigation noise / forecast error seed
-    vehicle: snowflake  # vehicle parameter set
+    vehicle: snowflake  # vehicle: a bundled name (snowflake, heavy) or a vehicle YAML file
     mass_factor: 1.0  # payload mass scale
     initial_x_m: 350.0  # release east of the target (m)
     initial_y_m: 120.0  # release north of the target (m)
@@ -28,3 +28,4 @@ parafoil_sim:
     exit_on_touchdown: false  # stop spinning after touchdown
     start_when_subscribers: 0  # start the flight when this many nodes subscribe to the odometry and a brake publisher is matched
     start_timeout_s: 10.0  # start anyway after this wall time (s)
+    nav_drop_rate: 0.0  # fraction of navigation messages lost on the link (the sample is not published; the sim holds the last command and steps on)

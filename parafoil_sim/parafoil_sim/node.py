@@ -32,6 +32,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from .core.scenario import PARAMETER_NAMES, FlightConditions, build_sim, known_wind, landing_state, truth_wind
+from .core.simulator import random_streams
 from .core.vehicle import VehicleError
 
 
@@ -48,6 +49,8 @@ class SimNodeSettings:
     start_when_subscribers: int = setting(0, "start the flight when this many nodes subscribe to the odometry "
                                              "and a brake publisher is matched", 0, 100)
     start_timeout_s: float = setting(10.0, "start anyway after this wall time (s)", 0.0, 600.0)
+    nav_drop_rate: float = setting(0.0, "fraction of navigation messages lost on the link (the sample is not "
+                                        "published; the sim holds the last command and steps on)", 0.0, 0.9)
 
 
 class SimNode(Node):
@@ -59,12 +62,15 @@ class SimNode(Node):
             st.lockstep_timeout_s
         self.max_time_s, self.exit_on_touchdown = st.max_time_s, st.exit_on_touchdown
         self.start_subscribers, self.start_timeout_s = st.start_when_subscribers, st.start_timeout_s
+        self.nav_drop_rate = st.nav_drop_rate
+        self.nav_dropped = 0
         self.truth = truth_wind(self.scn)
         self.known = known_wind(self.scn, self.truth)
         try:
             self.sim = build_sim(self.scn, self.truth)
         except VehicleError as e:
             raise ParameterError(f"parameter 'vehicle': {e}") from None
+        self._link_rng = random_streams(self.scn.seed)["link"]
         self.psi_f = landing_heading_rad(self.known)   # what the report measures the heading error to
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import Vector3Stamped
@@ -141,10 +147,15 @@ class SimNode(Node):
         if self.rate_factor > 0.0 and time.monotonic() - self.t_wall0 < self.sim.t / self.rate_factor:
             return  # the watchdog retries when real time has caught up
         self.awaiting_stamp, self.ready = None, False
-        self.sim.step(self.command[0], self.command[1], 1.0 / self.nav_rate_hz)
-        if self.sim.touchdown is not None or self.sim.t >= self.max_time_s:
-            self._finish()
-            return
+        while True:
+            self.sim.step(self.command[0], self.command[1], 1.0 / self.nav_rate_hz)
+            if self.sim.touchdown is not None or self.sim.t >= self.max_time_s:
+                self._finish()
+                return
+            if not (self.nav_drop_rate > 0.0 and self._link_rng.random() < self.nav_drop_rate):
+                break
+            self.nav_dropped += 1            # a sample lost on the link: nobody answers it, step on
+            self._publish_clock(self.sim.t)
         self._publish_nav()
 
     def _watchdog(self):
@@ -181,7 +192,7 @@ class SimNode(Node):
         pos = land.position_m
         values = {"t_s": float(self.sim.t), "x_m": float(pos[0]), "y_m": float(pos[1]),
                   **landing_errors(pos, land.velocity_mps, land.heading_rad, self.psi_f),
-                  "held_steps": self.held_steps, "seed": self.scn.seed}
+                  "held_steps": self.held_steps, "nav_dropped": self.nav_dropped, "seed": self.scn.seed}
         self._publish_clock(self.sim.t)
         level, text = (0, "touchdown") if land.touched_down else (2, "timeout before touchdown")
         self.pub_td.publish(diagnostic_array(self.sim.t, "parafoil/touchdown", level, text, values))

@@ -66,4 +66,4 @@ def test_a_drops_random_streams_are_independent_and_reproducible():
         assert np.array_equal(draws[k], b[k].normal(size=64))
         assert not np.array_equal(draws[k], c[k].normal(size=64))
     corr = np.corrcoef([draws[k] for k in RANDOM_STREAMS])
-    assert np.all(np.abs(corr[np.triu_indices(3, 1)]) < 0.5)
+    assert np.all(np.abs(corr[np.triu_indices(len(RANDOM_STREAMS), 1)]) < 0.5)

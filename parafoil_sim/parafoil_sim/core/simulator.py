@@ -53,12 +53,13 @@ class SimConfig:
     compiled: bool = True        # the numba inner loop (core/fast_plant.py); False: the pure-Python reference
 
 
-RANDOM_STREAMS = ("turbulence", "navigation", "forecast")
+RANDOM_STREAMS = ("turbulence", "navigation", "forecast", "link")
 
 
 def random_streams(seed):
     """The independent random generators of one drop, spawned from its seed (numpy SeedSequence):
-    turbulence, navigation noise, forecast error. A stream added later leaves the others unchanged."""
+    turbulence, navigation noise, forecast error, message loss on the link (sim node). A stream added
+    later leaves the others unchanged (child i of a SeedSequence depends on i alone)."""
     children = np.random.SeedSequence(seed).spawn(len(RANDOM_STREAMS))
     return {name: np.random.default_rng(c) for name, c in zip(RANDOM_STREAMS, children)}
 
