@@ -298,3 +298,30 @@ def test_the_node_set_rides_through_a_lossy_navigation_link(ros_context):
     assert 0.15 * steps < res["nav_dropped"] < 0.25 * steps
     assert res["held_steps"] == 0          # a lost sample never stalls the lockstep
     assert math.isfinite(res["miss_m"]) and res["miss_m"] < 60.0 and res["touchdown_vertical_mps"] < 4.0
+
+
+def test_a_navigation_stamp_from_the_past_or_the_future_is_not_acted_on(ros_context):
+    """A clock jump: the controller sends no command and the guidance makes no plan from such a
+    sample; both say so (counter in the control diagnostics, last_error in the guidance's)."""
+    from parafoil_common.core import NavState
+    from parafoil_common.ros_interface import odometry_msg
+    from parafoil_control.node import ControlNode
+    from parafoil_guidance.node import GuidanceNode
+    c = ControlNode(context=ros_context, parameter_overrides=[])
+    g = GuidanceNode(context=ros_context)
+    sent = []
+    c.pub_cmd.publish = lambda m: sent.append(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9)
+    c.sync = False
+    try:
+        now = c.get_clock().now().nanoseconds * 1e-9
+        for t in (now - 2.0, now - 1.9, now - 30.0, now + 500.0, now - 1.8):
+            m = odometry_msg(NavState(t, (0.0, 0.0, 300.0), (7.0, 0.0, -3.0), 0.0, 0.0))
+            c._on_odom(m)
+            g._on_odom(m)
+        assert sent == pytest.approx([now - 2.0, now - 1.9, now - 1.8])
+        assert c.stamps.rejected == 2 and g.stamps.rejected == 2
+        assert "ahead of the clock" in g.guidance.last_error
+    finally:
+        g.close()
+        g.destroy_node()
+        c.destroy_node()

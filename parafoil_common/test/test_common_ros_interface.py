@@ -87,3 +87,14 @@ def test_diagnostics_round_trip_typed_and_exact():
     assert g == {"new_plan": True, "iteration_times_ms": [0.91, 1.25], "status": "converged"}
     with pytest.raises(KeyError, match="not in the diagnostics schema"):
         diagnostic_array(0.0, "parafoil/guidance", 0, "ok", {"typo_key": 1})
+
+
+def test_stamp_gate_refuses_samples_out_of_time_order():
+    from parafoil_common.core import StampGate
+    g = StampGate(future_tolerance_s=1.0)
+    assert g.accept(10.0, now_s=10.0) and g.accept(10.0, now_s=10.0)       # a repeated sample is fine
+    assert g.accept(10.1, now_s=10.05)                                       # ahead by less than the tolerance
+    assert not g.accept(5.0, now_s=10.2) and "older" in g.reason            # clock jump back / replay
+    assert not g.accept(80.0, now_s=10.2) and "ahead of the clock" in g.reason
+    assert not g.accept(float("nan")) and g.rejected == 3
+    assert g.accept(10.2, now_s=10.2) and g.last_t == 10.2

@@ -15,7 +15,7 @@ import math
 import time
 from dataclasses import dataclass
 
-from parafoil_common.core import TIME_TOLERANCE_S, HeadingCommand
+from parafoil_common.core import TIME_TOLERANCE_S, HeadingCommand, StampGate
 from parafoil_common.core.settings import SettingsError, setting
 from parafoil_common.ros_interface import (
     BRAKE_NAMES,
@@ -86,6 +86,7 @@ class ControlNode(Node):
         self.mode = "init"
         self.last_diag_t = -math.inf
         self.steps = 0
+        self.stamps = StampGate()          # no command from a sample out of time order
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.01, self._sync_watchdog, clock=self._steady)
 
@@ -136,6 +137,10 @@ class ControlNode(Node):
 
     def _on_odom(self, msg):
         sample = odometry_state(msg)
+        if not self.stamps.accept(sample.t, self.get_clock().now().nanoseconds * 1e-9):
+            self.get_logger().warning(f"control: navigation sample rejected: {self.stamps.reason}",
+                                      throttle_duration_sec=5.0)
+            return
         if self.sync and self.guidance_responsive and not self._acknowledged(sample.t):
             self.pending, self.pending_wall = sample, time.monotonic()
             return
@@ -186,7 +191,8 @@ class ControlNode(Node):
             self.pub_diag.publish(diagnostic_array(
                 t, "parafoil/control", 0 if mode == "track" else 1, mode,
                 {"left": left, "right": right, "turn_rate_cmd_rps": cmd.turn_rate_cmd_rps,
-                 "turn_gain_identified": self.ctrl.map.k, "cmd_mode": cmd.mode}))
+                 "turn_gain_identified": self.ctrl.map.k, "cmd_mode": cmd.mode,
+                 "rejected_stamps": self.stamps.rejected}))
 
 
 def main(args=None):

@@ -13,7 +13,7 @@ import threading
 import time
 from dataclasses import dataclass
 
-from parafoil_common.core import HeadingCommand
+from parafoil_common.core import HeadingCommand, StampGate
 from parafoil_common.core.settings import SettingsError, setting
 from parafoil_common.ros_interface import (
     TOPIC,
@@ -70,6 +70,7 @@ class GuidanceNode(Node):
         self.create_subscription(Float64MultiArray, TOPIC["wind_profile"], self._on_wind, latched_qos())
         self.create_subscription(PointStamped, TOPIC["target"], self._on_target, reliable_qos())
         self.wind = None
+        self.stamps = StampGate()          # no plan from a sample out of time order
         self._cv = threading.Condition()
         self._pending = None
         self._stop = False
@@ -102,8 +103,14 @@ class GuidanceNode(Node):
         self.get_logger().info(f"guidance: new target ({x:.1f}, {y:.1f}) m")
 
     def _on_odom(self, msg):
+        sample = odometry_state(msg)
+        if not self.stamps.accept(sample.t, self.get_clock().now().nanoseconds * 1e-9):
+            self.get_logger().warning(f"guidance: navigation sample rejected: {self.stamps.reason}",
+                                      throttle_duration_sec=5.0)
+            self.guidance.last_error = f"navigation sample rejected: {self.stamps.reason}"
+            return
         with self._cv:
-            self._pending = odometry_state(msg)
+            self._pending = sample
             self._cv.notify()
 
     def _work(self):
