@@ -325,3 +325,41 @@ def test_a_navigation_stamp_from_the_past_or_the_future_is_not_acted_on(ros_cont
         g.close()
         g.destroy_node()
         c.destroy_node()
+
+
+def test_a_restarted_guidance_plans_from_the_first_sample_it_gets(ros_context):
+    """The guidance node killed at t = 60 s and started again, cold: it gets the latched wind
+    profile and plans from the current state on the first navigation sample it processes (so
+    within one replan period of its start in a real-time flight), and the flight lands."""
+    import rclpy
+    from parafoil_bringup.compose import fly
+    from parafoil_guidance.node import GuidanceNode
+    state = {"killed_at": None, "calls": []}
+
+    def restart(nodes, ex):
+        sim_t = nodes["sim"].sim.t
+        if state["killed_at"] is None and sim_t >= 60.0:
+            g = nodes.pop("guidance")
+            ex.remove_node(g)
+            g.close()
+            g.destroy_node()
+            state["killed_at"] = sim_t
+        elif state["killed_at"] is not None and "new" not in state and sim_t >= state["killed_at"] + 1.0:
+            g = GuidanceNode(context=ros_context, parameter_overrides=[rclpy.parameter.Parameter("use_sim_time",
+                                                                                               value=True)])
+            step = g.guidance.step
+
+            def recorded(nav, wind):
+                out = step(nav, wind)
+                state["calls"].append((nav.t, nav.position_m.copy(), out))
+                return out
+            g.guidance.step = recorded
+            nodes["guidance"] = state["new"] = g
+            ex.add_node(g)
+    res = fly(ros_context, sim_params={"seed": 2, "initial_z_m": 300.0}, on_step=restart,
+              control_params={"sync_timeout_s": 0.2}, timeout_wall_s=240.0)
+    assert res is not None and math.isfinite(res["miss_m"])
+    t, pos, plan = state["calls"][0]
+    assert t > state["killed_at"] and plan is not None              # the first sample gives a plan
+    assert (plan.x[0], plan.y[0]) == pytest.approx((pos[0], pos[1]))  # from the current state
+    assert len(state["calls"]) > 50                                 # and it guides the rest of the flight
