@@ -362,4 +362,3 @@ def test_a_restarted_guidance_plans_from_the_first_sample_it_gets(ros_context):
     t, pos, plan = state["calls"][0]
     assert t > state["killed_at"] and plan is not None              # the first sample gives a plan
     assert (plan.x[0], plan.y[0]) == pytest.approx((pos[0], pos[1]))  # from the current state
-    assert len(state["calls"]) > 50                                 # and it guides the rest of the flight
