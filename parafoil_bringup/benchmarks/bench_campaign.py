@@ -14,32 +14,25 @@ import json
 import time
 
 from parafoil_bringup.core.campaign import load_campaign
-from parafoil_bringup.core.executors import run_dask
-from parafoil_bringup.core.run_log import campaign_key
-from parafoil_bringup.montecarlo import _one, failed_run
+from parafoil_bringup.core.executors import local_cluster, run_dask
+from parafoil_bringup.montecarlo import _one, campaign_jobs, failed_run
 
 VEHICLES = ("snowflake", "heavy")
 TARGET_RUNS = 50_000
 
 
-def _jobs(cfg, guidance, seeds):
-    key = campaign_key(cfg, guidance)
-    return [(cfg, s, guidance, False, key) for s in seeds]
-
-
 def _wall(cluster_workers, cfg, guidance, seeds_a, seeds_b):
     """(wall of batch a, wall of batch b) on one LocalCluster of `cluster_workers` workers."""
-    from dask.distributed import Client, LocalCluster
-    cluster = LocalCluster(n_workers=cluster_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address=None)
+    from dask.distributed import Client
+    cluster = local_cluster(cluster_workers)
     client = Client(cluster)
     try:
-        warm = _jobs(cfg, guidance, range(10_000, 10_000 + cluster_workers))
+        warm = campaign_jobs(cfg, guidance, range(10_000, 10_000 + cluster_workers))
         client.gather([client.submit(_one, j, pure=False) for j in warm])
         walls = []
         for seeds in (seeds_a, seeds_b):
             t0 = time.perf_counter()
-            results = list(run_dask(_one, _jobs(cfg, guidance, seeds), cluster_workers, failed_run,
+            results = list(run_dask(_one, campaign_jobs(cfg, guidance, seeds), cluster_workers, failed_run,
                                     scheduler=cluster.scheduler_address))
             walls.append(time.perf_counter() - t0)
             assert len(results) == len(seeds)

@@ -135,11 +135,9 @@ def main(argv=None):
     ap.add_argument("--in-process", action="store_true", help="ROS-free closed loop instead of the node set")
     args = ap.parse_args(argv)
     if args.vehicle:
-        from parafoil_sim.core.vehicle import VehicleError, bundled_vehicles, load_vehicle, vehicle_path
+        from parafoil_sim.core.vehicle import VehicleError, resolve_vehicle
         try:
-            load_vehicle(args.vehicle)
-            if args.vehicle not in bundled_vehicles():
-                args.vehicle = vehicle_path(args.vehicle)
+            args.vehicle = resolve_vehicle(args.vehicle)
         except VehicleError as e:
             print(f"land: {e}", file=sys.stderr)
             return 2

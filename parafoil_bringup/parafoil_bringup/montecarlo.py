@@ -28,6 +28,12 @@ RUN_KEYS = ("seed", "guidance", "miss_m", "heading_error_deg", "touchdown_vertic
 FIGURES = ("median_miss_m", "p95_miss_m", "max_miss_m", "median_heading_error_deg")
 
 
+def campaign_jobs(cfg, guidance, seeds, keep_trajectories=0):
+    """The jobs of one guidance's runs: (campaign, seed, guidance, keep trajectory?, campaign key)."""
+    key = campaign_key(cfg, guidance)
+    return [(cfg, s, guidance, k < keep_trajectories, key) for k, s in enumerate(seeds)]
+
+
 def failed_run(job, reason):
     """The record of a run that produced no flight (it raised, or its worker died)."""
     cfg, seed, guidance, keep, key = job
@@ -173,8 +179,8 @@ def main(argv=None):
     with open(os.path.join(args.out, CAMPAIGN_FILE), "w") as f:
         json.dump({"campaign": cfg, "guidances": list(guidances), "seed": args.seed, "runs": args.runs,
                    "jobs": args.jobs, "keys": keys}, f, indent=1)
-    jobs = [(cfg, args.seed + k, g, k < KEEP_TRAJECTORIES, keys[g]) for g in guidances for k in range(args.runs)
-            if (g, args.seed + k) not in done]
+    jobs = [j for g in guidances for j in campaign_jobs(cfg, g, range(args.seed, args.seed + args.runs),
+                                                          KEEP_TRAJECTORIES) if (g, j[1]) not in done]
     print(f"montecarlo: {args.runs} runs x {', '.join(guidances)} on {args.jobs} {args.backend} workers, campaign "
           f"{args.campaign or 'default'}, out {args.out}" + (f"; resuming: {len(done)} runs already done"
                                                              if args.resume else ""), file=sys.stderr, flush=True)

@@ -16,7 +16,7 @@ from parafoil_common.core.settings import SettingsError, settings_from_dict
 from parafoil_control.core import ControllerGains
 from parafoil_guidance.core import ReplanSettings
 from parafoil_guidance.core.wind_estimator import WindEstimatorSettings
-from parafoil_sim.core.vehicle import VehicleError, bundled_vehicles, load_vehicle, vehicle_path
+from parafoil_sim.core.vehicle import VehicleError, resolve_vehicle
 
 from .closed_loop import Scenario
 
@@ -82,9 +82,7 @@ def load_campaign(path=None, overrides=None):
     if cfg["release_altitude_m"][0] <= 20.0:
         raise CampaignError("release_altitude_m must be above 20 m")
     try:   # a vehicle file is read here, so a bad one is one clear error, not 600 failed runs
-        if cfg["vehicle"] not in bundled_vehicles():
-            cfg["vehicle"] = vehicle_path(cfg["vehicle"])   # absolute: workers may run elsewhere
-        load_vehicle(cfg["vehicle"])
+        cfg["vehicle"] = resolve_vehicle(cfg["vehicle"])
     except VehicleError as e:
         raise CampaignError(f"vehicle: {e}") from None
     if cfg["turbulence"] not in TURBULENCE_LEVELS:

@@ -44,15 +44,19 @@ def run_local(fn, jobs, workers, on_failure):
             ex.shutdown(wait=False, cancel_futures=True)
 
 
+def local_cluster(workers):
+    """A dask LocalCluster of `workers` single-threaded processes on loopback, no dashboard."""
+    from dask.distributed import LocalCluster
+    return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                        dashboard_address=None)
+
+
 def run_dask(fn, jobs, workers, on_failure, scheduler=None):
     """Yield fn(job) for every job on a dask.distributed cluster: a LocalCluster of `workers`
     single-threaded processes on loopback, or the scheduler at `scheduler` (tcp://host:8786). Dask
     retries a task whose worker died and then reports it (KilledWorker): that is on_failure."""
-    from dask.distributed import Client, LocalCluster, as_completed
-    cluster = None
-    if scheduler is None:
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                               dashboard_address=None)
+    from dask.distributed import Client, as_completed
+    cluster = local_cluster(workers) if scheduler is None else None
     client = Client(cluster if cluster is not None else scheduler)
     try:
         futures = {client.submit(fn, job, pure=False): job for job in jobs}

@@ -45,14 +45,12 @@ class ReferenceTrajectory:
                                            self.turn_rate.tolist())
         ts, xs, ys, hs, rs = c
         t = min(max(float(t_s), ts[0]), ts[-1])
-        n = len(ts)
-        k = min(max(bisect_right(ts, t) - 1, 0), n - 2)
+        k = min(max(bisect_right(ts, t) - 1, 0), len(ts) - 2)
         if t >= ts[-1]:
             return ReferenceSample(xs[-1], ys[-1], hs[-1], rs[k])
-        j = max(k, 0)
-        dt = ts[j + 1] - ts[j]
-        return ReferenceSample(_lerp(t, ts[j], dt, xs[j], xs[j + 1]), _lerp(t, ts[j], dt, ys[j], ys[j + 1]),
-                               _lerp(t, ts[j], dt, hs[j], hs[j + 1]), rs[k])
+        dt = ts[k + 1] - ts[k]
+        return ReferenceSample(_lerp(t, ts[k], dt, xs[k], xs[k + 1]), _lerp(t, ts[k], dt, ys[k], ys[k + 1]),
+                               _lerp(t, ts[k], dt, hs[k], hs[k + 1]), rs[k])
 
 
 @dataclass

@@ -13,7 +13,7 @@ import numpy as np
 
 from .navigation import NavState
 from .reference import HeadingCommand, ReferenceTrajectory
-from .timebase import ns_to_s, to_ns
+from .timebase import ros_time_s
 
 
 def yaw_to_quaternion(yaw):
@@ -40,7 +40,7 @@ def odometry_fields(nav: NavState):
     heading = nav.heading_rad
     c, s = math.cos(heading), math.sin(heading)
     vx, vy, vz = (float(v) for v in nav.velocity_mps)
-    return (ns_to_s(to_ns(nav.t)), tuple(float(v) for v in nav.position_m),
+    return (ros_time_s(nav.t), tuple(float(v) for v in nav.position_m),
             rpy_to_quaternion(nav.roll_rad, nav.pitch_rad, heading),
             (c * vx + s * vy, -s * vx + c * vy, vz), float(nav.yaw_rate_rps))
 
@@ -74,5 +74,5 @@ def reference_as_received(ref: ReferenceTrajectory) -> ReferenceTrajectory:
 
 
 def heading_command_as_received(cmd: HeadingCommand) -> HeadingCommand:
-    return HeadingCommand(t=ns_to_s(to_ns(cmd.t)),
+    return HeadingCommand(t=ros_time_s(cmd.t),
                           heading_rad=quaternion_to_yaw(*yaw_to_quaternion(float(cmd.heading_rad))))

@@ -15,6 +15,7 @@ import math
 from dataclasses import dataclass
 
 from parafoil_common.core import HeadingCommand, NavState, landing_heading_rad, wrap_pi
+from parafoil_common.core.landing import into_wind_rad
 from parafoil_common.core.settings import setting
 
 
@@ -57,8 +58,8 @@ class EnergyManagementGuidance:
         pos, vel = nav.position_m, nav.velocity_mps
         w = wind(pos[2])
         air = math.hypot(vel[0] - w[0], vel[1] - w[1])
-        h_des = self.heading_command(pos[0], pos[1], pos[2], nav.heading_rad, air, -vel[2], wind(0.0),
-                                     self.landing_heading(wind))
+        w0 = wind(0.0)
+        h_des = self.heading_command(pos[0], pos[1], pos[2], nav.heading_rad, air, -vel[2], w0, into_wind_rad(w0))
         self.output = HeadingCommand(t=nav.t, heading_rad=h_des, phase=self.phase)
         return self.output
 

@@ -12,6 +12,11 @@ import math
 
 import numpy as np
 
+# the reference modules' constants (numba freezes module globals at compile time)
+from .environment.atmosphere import _EXP, LAPSE_KPM, P0_PA, R_AIR_JPKGK, R_EARTH_M, T0_K
+from .environment.wind import _R3 as R3
+from .environment.wind import FT
+
 try:
     import numba
     njit = numba.njit(cache=True, nogil=True)
@@ -22,8 +27,6 @@ except ImportError:  # pragma: no cover - numba is a declared dependency
     def njit(f):
         return f
 
-FT = 0.3048
-R3 = math.sqrt(3.0)
 
 
 @njit
@@ -195,11 +198,10 @@ def _rk4(s, dt, wn, we, wd, rho, da, ds, coef, rvec, M6, Minv, geo, mg, aero):
 @njit
 def _density(z_m):
     """atmosphere.density_kgpm3 (US-1976 troposphere), the same constants and order."""
-    T0, P0, L, G0, R, RE = 288.15, 101325.0, -0.0065, 9.80665, 287.05287, 6356766.0
     zc = min(max(z_m, -500.0), 11000.0)
-    h = RE * zc / (RE + zc)
-    t = T0 + L * h
-    return P0 * (t / T0) ** (-G0 / (R * L)) / (R * t)
+    h = R_EARTH_M * zc / (R_EARTH_M + zc)
+    t = T0_K + LAPSE_KPM * h
+    return P0_PA * (t / T0_K) ** _EXP / (R_AIR_JPKGK * t)
 
 
 @njit

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from parafoil_common.core import WindProfile
-from parafoil_common.core.settings import setting
+from parafoil_common.core.settings import described_fields, setting
 
 from .environment.wind import TurbulenceSettings, power_law_profile
 from .simulator import InitialState, NavNoise, SimConfig, Simulator, random_streams
@@ -50,7 +50,6 @@ PARAMETER_NAMES = {"x_m": "initial_x_m", "y_m": "initial_y_m", "z_m": "initial_z
 
 def conditions_from_parameters(params: dict) -> dict:
     """FlightConditions fields from sim_node parameters (a params file's ros__parameters)."""
-    from parafoil_common.core.settings import described_fields
     names = [(f.name, PARAMETER_NAMES.get(f.name, f.name)) for f in described_fields(FlightConditions)]
     return {field: params[name] for field, name in names if name in params}
 

@@ -124,6 +124,13 @@ def vehicle_path(name_or_path):
                        "nor a file")
 
 
+def resolve_vehicle(name_or_path):
+    """A bundled name as it is, a file as its absolute path (what another process or a worker in
+    another directory can load), after checking that it loads: VehicleError says why not."""
+    load_vehicle(name_or_path)
+    return name_or_path if name_or_path in bundled_vehicles() else vehicle_path(name_or_path)
+
+
 def load_vehicle(name_or_path="snowflake"):
     """Load a bundled vehicle by name (see bundled_vehicles()) or a YAML file of the same schema."""
     path = vehicle_path(name_or_path)
