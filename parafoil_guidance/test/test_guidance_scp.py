@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from parafoil_guidance.core import DescentModel, GuidanceProblem, ScpGuidance, WindProfile
+from parafoil_guidance.core import DescentModel, GuidanceProblem, ScpGuidance, ScpSettings, WindProfile
 from parafoil_guidance.core.cases import random_problem, replan_problem
 from scipy.integrate import solve_ivp
 
@@ -182,9 +182,9 @@ def test_reused_solver_gives_the_plans_of_fresh_solvers():
 
 
 def test_unreachable_cold_plan_keeps_the_better_turn_direction():
-    """Target behind the vehicle and out of reach: turning left and right are two local optima;
-    the plan is the cheaper of the two single-direction solves (here the left turn, 29 m vs 52 m,
-    found by IPOPT first: benchmarks/optimality.py)."""
+    """Target behind the vehicle and out of reach: turning left and right are two local optima
+    (29 m vs 52 m, found by IPOPT first: benchmarks/optimality.py); the multi-start plan is at
+    least as good as the better of the two single-direction solves."""
     rng = np.random.default_rng(11)
     problem = [random_problem(rng) for _ in range(22)][21]
     g = ScpGuidance()
@@ -193,13 +193,12 @@ def test_unreachable_cold_plan_keeps_the_better_turn_direction():
     plan = g.solve(problem)
     check_plan(problem, plan)
     assert left.heading[-1] - left.heading[0] > math.pi / 2 > -math.pi / 2 > right.heading[-1] - right.heading[0]
-    assert plan.cost == min(left.cost, right.cost)
+    assert plan.cost <= min(left.cost, right.cost)
     assert plan.terminal_miss_m < 30.0 < 50.0 < right.terminal_miss_m
-    assert plan.iterations == left.iterations + right.iterations
-    # the two solves share the iteration cap: the retry gets what the first solve left
-    capped = ScpGuidance().solve(problem, max_iterations=left.iterations + 3)
-    assert capped.iterations <= left.iterations + 3 and len(capped.iteration_times_s) == capped.iterations
-    assert ScpGuidance().solve(problem, max_iterations=right.iterations).iterations <= right.iterations
+    assert plan.starts > 1 and len(plan.iteration_times_s) == plan.iterations
+    # single start: the plan is the first solve's
+    single = ScpGuidance(ScpSettings(extra_starts=0)).solve(problem)
+    assert single.starts == 1 and single.terminal_miss_m > 50.0
 
 
 def test_invalid_weights_are_a_clear_error():

@@ -32,6 +32,7 @@ from parafoil_common.core import ReferenceTrajectory, ros_time_s, wrap_pi
 from parafoil_common.core.settings import setting
 from scipy import sparse
 
+from .initial_guess import FAMILIES, guess_headings
 from .model import GL_NODES, DescentModel
 from .problem import GuidanceProblem
 
@@ -59,7 +60,9 @@ class ScpSettings:
     rel_tol: float = 1e-3          # stop on relative cost change (paper Sec. 3.2) ...
     abs_tol: float = 1e-3          # ... with an absolute floor (1e-3 = 10 um of miss at alpha1 = 100)
     fast_solver: bool = True       # equilibration/iterative refinement off; robust retry on failure
-    reach_m: float = 1.0           # a cold plan missing by more tries the other first-turn direction
+    reach_m: float = 1.0           # a plan missing by more (and by more than the reachable bound) is poor
+    extra_starts: int = setting(4, "SCP starts from energy-aware guesses after a poor first plan (0: single start)",
+                                0, 10)
 
 
 @dataclass
@@ -79,6 +82,7 @@ class Plan(ReferenceTrajectory):
     target_heading_rad: float | None = None
     # no trajectory of the 4-DOF model can end closer to the target than this (see reachable_miss_bound_m)
     reachable_miss_lower_bound_m: float = 0.0
+    starts: int = 1          # SCP starts this plan took (multi-start after a poor first plan)
 
     def to_dict(self):
         arr = {k: getattr(self, k).tolist() for k in ("t", "x", "y", "z", "heading", "turn_rate")}
@@ -87,7 +91,7 @@ class Plan(ReferenceTrajectory):
                    terminal_miss_m=self.terminal_miss_m,
                    terminal_heading_error_rad=self.terminal_heading_error_rad,
                    converged=self.converged, status=self.status,
-                   reachable_miss_lower_bound_m=self.reachable_miss_lower_bound_m)
+                   reachable_miss_lower_bound_m=self.reachable_miss_lower_bound_m, starts=self.starts)
         return arr
 
 
@@ -411,28 +415,65 @@ class ScpGuidance:
     def solve(self, problem: GuidanceProblem, warm_start: Plan | None = None,
               max_iterations: int | None = None) -> Plan:
         """Plan from the current state; never raises on numerical trouble (status says why).
-        max_iterations overrides the settings' cap for this solve (in-flight warm replans).
+        max_iterations overrides the settings' cap for the first solve (in-flight warm replans).
 
-        A cold plan that cannot reach the target after a first turn of more than 90 deg is
-        solved again turning the other way, and the cheaper plan is kept: the two directions are
-        different local optima (on 40 optimality cases one plan missed by 52 m turning right
-        where turning left misses by 29 m). Its diagnostics cover both solves, and the two
-        share the iteration cap and the time budget."""
+        Multi-start: when the first solve (cold guess, or the warm start) ends poorly by the cheap
+        global check `_poor` (it misses a target the reachable set says it could reach, or misses
+        an unreachable one by more than a turn's loss beyond the bound), the planner solves again
+        from energy-aware guesses (core/initial_guess.py: direct homing, loops and S-turns each
+        way, and the cold guess turning the other way), best guess first, and keeps the cheapest
+        plan. Distinct local optima are real: released overhead, the single-start plan never
+        turns and misses by the 2.3 km it had to burn; on 40 optimality cases one plan missed by
+        52 m turning right where turning left misses by 29 m. The extra starts stop at the first
+        plan on the target, after settings.extra_starts, or when the time budget is
+        spent; each is a cold solve with the settings' iteration cap. The plan's diagnostics
+        cover every start. The common case (the first plan reaches the target) stays single-start."""
         st = self.settings
-        cap = self._iteration_cap(max_iterations)
-        plan = self._solve(problem, warm_start, cap)
-        if warm_start is not None or plan.terminal_miss_m <= st.reach_m:
+        t_start = time.perf_counter()
+        plan = self._solve(problem, warm_start, self._iteration_cap(max_iterations))
+        if plan.status == "solver_failure" or not self._poor(problem, plan):
             return self._verdict(plan)
-        turn = first_turn_rad(problem)
-        left, time_left = cap - plan.iterations, st.time_budget_s - plan.solve_time_s
-        if abs(turn) <= 0.5 * math.pi or left < 1 or time_left <= 0.0:
-            return self._verdict(plan)
-        other = self._solve(problem, None, left, turn_sign=-math.copysign(1.0, turn), time_budget_s=time_left)
-        best = other if other.cost < plan.cost else plan
-        best.iterations = plan.iterations + other.iterations
-        best.solve_time_s = plan.solve_time_s + other.solve_time_s
-        best.iteration_times_s = list(plan.iteration_times_s) + list(other.iteration_times_s)
+        plans = [plan]
+        for psi in self._ranked_starts(problem):
+            time_left = st.time_budget_s - (time.perf_counter() - t_start)
+            if len(plans) > st.extra_starts or time_left <= 0.0:
+                break
+            other = self._solve(problem, None, st.max_iterations, time_budget_s=time_left, initial_psi=psi)
+            plans.append(other)
+            if other.terminal_miss_m <= st.reach_m:
+                break
+        solved = [p for p in plans if p.status != "solver_failure"]
+        best = min(solved or plans, key=lambda p: p.cost)
+        best.iterations = sum(p.iterations for p in plans)
+        best.solve_time_s = time.perf_counter() - t_start
+        best.iteration_times_s = [t for p in plans for t in p.iteration_times_s]
+        best.starts = len(plans)
         return self._verdict(best)
+
+    def _poor(self, problem, plan):
+        """The cheap global check: the plan misses by more than reach_m, and by more than the
+        reachable-set bound plus (when the target is out of reach) the loss of a half turn,
+        pi turn radii: the most that turning onto the best direction can cost."""
+        bound = plan.reachable_miss_lower_bound_m
+        turn_loss = math.pi * problem.airspeed_mps / problem.max_turn_rate_rps if bound > self.settings.reach_m else 0.0
+        return plan.terminal_miss_m > self.settings.reach_m + bound + turn_loss
+
+    def _ranked_starts(self, problem):
+        """Distinct initial headings for the extra starts, cheapest flown guess first."""
+        disc = _Discretization(problem)
+        d = self._plan_data(problem, disc, self._structure(problem.nodes, 2 if problem.weights.turn_accel > 0 else 1))
+        psi_f = problem.target_heading_rad
+        e_f = np.array([math.cos(psi_f), math.sin(psi_f)]) if psi_f is not None else np.zeros(2)
+        guesses = [guess_headings(disc, problem.heading_rad, psi_f, pattern, sign) for pattern, sign in FAMILIES]
+        turn = first_turn_rad(problem)
+        if abs(turn) > 0.5 * math.pi:   # the cold guess, turning the long way round
+            guesses.append(self.initial_headings(problem, disc, None, turn_sign=-math.copysign(1.0, turn)))
+        ranked = sorted(guesses, key=lambda psi: self._true_cost(problem, disc, d, psi, e_f)[0])
+        distinct = []
+        for psi in ranked:
+            if not any(np.allclose(psi, q, atol=1e-9) for q in distinct):
+                distinct.append(psi)
+        return distinct
 
     def _verdict(self, plan):
         """Status `unreachable` when the reachable-set bound itself misses the target: the plan is
@@ -447,7 +488,7 @@ class ScpGuidance:
         """SCP iterations allowed: the settings' cap unless overridden (at least 1)."""
         return self.settings.max_iterations if max_iterations is None else max(1, max_iterations)
 
-    def _solve(self, problem, warm_start, max_iterations, turn_sign=0.0, time_budget_s=None):
+    def _solve(self, problem, warm_start, max_iterations, turn_sign=0.0, time_budget_s=None, initial_psi=None):
         t_start = time.perf_counter()
         st = self.settings
         budget_s = st.time_budget_s if time_budget_s is None else time_budget_s
@@ -460,7 +501,8 @@ class ScpGuidance:
         alpha2 = w.heading if psi_f is not None else 0.0
         u0 = disc.v[0] * np.array([math.cos(problem.heading_rad), math.sin(problem.heading_rad)])
 
-        psi = self.initial_headings(problem, disc, warm_start, turn_sign)
+        psi = (self.initial_headings(problem, disc, warm_start, turn_sign) if initial_psi is None
+               else np.asarray(initial_psi, dtype=float))
         ubar = disc.v[:, None] * disc.unit(psi)
         best_cost, best_pos, best_miss = self._true_cost(problem, disc, d, psi, e_f)
         best_psi = psi.copy()
