@@ -28,5 +28,6 @@ parafoil_guidance:
     # ScpSettings
     scp_max_iterations: 35  # SCP iteration cap (the paper: < 35)
     scp_time_budget_s: 1.0  # SCP wall-time budget (s): the best feasible iterate is returned
+    scp_extra_starts: 4  # SCP starts from energy-aware guesses after a poor first plan (0: single start)
     # GuidanceNodeSettings
     wind_wait_s: 1.0  # wall time to wait for the wind profile on a sample (s)

@@ -47,8 +47,8 @@ def main(argv=None):
             f.write(text + "\n")
     else:
         print(text)
-    print(f"plan: {plan.status} after {plan.iterations} iterations in {plan.solve_time_s * 1e3:.1f} ms, "
-          f"miss {plan.terminal_miss_m:.2f} m, heading error "
+    print(f"plan: {plan.status} after {plan.iterations} iterations ({plan.starts} starts) in "
+          f"{plan.solve_time_s * 1e3:.1f} ms, miss {plan.terminal_miss_m:.2f} m, heading error "
           f"{math.degrees(plan.terminal_heading_error_rad):.2f} deg", file=sys.stderr)
     return 0
 

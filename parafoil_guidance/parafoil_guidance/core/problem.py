@@ -3,7 +3,8 @@
 JSON layout (the `plan` command's --problem file), ENU metres, radians, heading CCW from east:
 {"initial": {"x","y","z","heading"}, "target": {"x","y","heading"}, "airspeed_mps", "sink_rate_mps",
  "max_turn_rate_rps", "wind": {"altitude_m", "east_mps", "north_mps"}, "nodes" (40),
- "final_altitude_m" (0), optional "weights": {"miss","heading","eps_h"}, "eps_h", "eps_u"}.
+ "final_altitude_m" (0), optional "weights": {"miss","heading","eps_h","turn_accel","keep_out"}, "eps_h",
+ "eps_u", "keep_out": [{"x", "y", "radius_m"}, ...] (circular keep-out zones, ENU m)}.
 """
 import math
 from dataclasses import dataclass, field
@@ -26,6 +27,7 @@ MAX_DISTANCE_M = 1e6           # |x|, |y| of the vehicle and the target (ENU m)
 MIN_SPEED_MPS = 0.01           # airspeed and sink rate: below, times of flight overflow the ns grid
 MIN_DESCENT_M = 0.1            # z_m above final_altitude_m: less leaves no step to plan
 MAX_ABS_TIME_S = 1e9           # |t0_s|: within the int64 ns grid of ROS stamps
+MAX_KEEP_OUT_ZONES = 32        # each zone adds N - 1 dense rows to every SCP subproblem
 
 
 class ProblemError(ValueError):
@@ -52,6 +54,9 @@ class Weights:
     heading: float = 10.0
     eps_h: float | None = None
     turn_accel: float = 0.0        # per rad^2 s^-3 of integrated psi_ddot^2 (beyond the paper; 0: off)
+    # per metre of keep-out intrusion: 10x the miss weight, so the plan misses the target rather
+    # than enter a zone (an exact penalty: the intrusion slack is zero whenever a plan can stay out)
+    keep_out: float = 1000.0
 
     def __post_init__(self):
         if not _is_real(self.miss) or self.miss <= 0:
@@ -60,8 +65,31 @@ class Weights:
             raise ProblemError(f"weights.heading must be a number >= 0 (got {self.heading!r})")
         if not _is_real(self.turn_accel) or self.turn_accel < 0:
             raise ProblemError(f"weights.turn_accel must be a number >= 0 (got {self.turn_accel!r})")
+        if not _is_real(self.keep_out) or self.keep_out <= 0:
+            raise ProblemError(f"weights.keep_out must be a positive number (got {self.keep_out!r})")
         if self.eps_h is not None and (not _is_real(self.eps_h) or self.eps_h <= 0):
             raise ProblemError(f"weights.eps_h must be a positive number (got {self.eps_h!r})")
+
+
+@dataclass(frozen=True)
+class KeepOutZone:
+    """A disc the flown path must stay out of (trees, roads, buildings, crowds), ENU m."""
+
+    x_m: float
+    y_m: float
+    radius_m: float
+
+    def __post_init__(self):
+        for name in ("x_m", "y_m", "radius_m"):
+            if not _is_real(getattr(self, name)):
+                raise ProblemError(f"keep-out zone {name} must be a finite number (got {getattr(self, name)!r})")
+        if self.radius_m <= 0:
+            raise ProblemError(f"keep-out zone radius_m must be positive (got {self.radius_m})")
+        if max(abs(self.x_m), abs(self.y_m), self.radius_m) > MAX_DISTANCE_M:
+            raise ProblemError(f"keep-out zones must be within {MAX_DISTANCE_M:.0f} m of the origin")
+
+    def contains(self, x_m, y_m):
+        return math.hypot(x_m - self.x_m, y_m - self.y_m) < self.radius_m
 
 
 @dataclass(frozen=True)
@@ -90,6 +118,7 @@ class GuidanceProblem:
     final_approach_turn_rate_rps: float = FINAL_APPROACH_TURN_RATE_RPS
     # turn rate being flown now (rad/s): with weights.turn_accel > 0 the plan starts from it
     turn_rate_rps: float | None = None
+    keep_out: tuple = ()             # KeepOutZone, ...: the flown path stays out (beyond the paper)
 
     def __post_init__(self):
         def finite(name, value):
@@ -138,6 +167,10 @@ class GuidanceProblem:
         if self.z_m <= self.final_altitude_m:
             raise ProblemError(f"initial altitude {self.z_m} m must be above final altitude "
                                f"{self.final_altitude_m} m")
+        if not isinstance(self.keep_out, tuple) or not all(isinstance(z, KeepOutZone) for z in self.keep_out):
+            raise ProblemError("keep_out must be a tuple of KeepOutZone")
+        if len(self.keep_out) > MAX_KEEP_OUT_ZONES:
+            raise ProblemError(f"at most {MAX_KEEP_OUT_ZONES} keep-out zones (got {len(self.keep_out)})")
         if self.eps_h_mps is not None:
             finite("eps_h_mps", self.eps_h_mps)
             if self.eps_h_mps < 0 or self.eps_h_mps >= 0.5 * self.airspeed_mps:
@@ -202,8 +235,15 @@ class GuidanceProblem:
         if isinstance(nodes, bool) or not isinstance(nodes, int):
             raise ProblemError(f"field 'nodes' must be an integer (got {nodes!r})")
         w = d.get("weights") or {}
-        weights = Weights(**{k: num(w[k], "weights." + k) for k in ("miss", "heading", "eps_h", "turn_accel")
-                             if k in w})
+        if not isinstance(w, dict):
+            raise ProblemError(f"field 'weights' must be an object (got {w!r})")
+        weights = Weights(**{k: num(w[k], "weights." + k) for k in ("miss", "heading", "eps_h", "turn_accel",
+                                                                     "keep_out") if k in w})
+        zones = d.get("keep_out") or []
+        if not isinstance(zones, list) or not all(isinstance(z, dict) for z in zones):
+            raise ProblemError("field 'keep_out' must be a list of {\"x\", \"y\", \"radius_m\"} objects")
+        keep_out = tuple(KeepOutZone(get(z, "x", f"keep_out[{i}]."), get(z, "y", f"keep_out[{i}]."),
+                                     get(z, "radius_m", f"keep_out[{i}].")) for i, z in enumerate(zones))
         target_heading = tgt.get("heading") if isinstance(tgt, dict) else None
         return cls(
             x_m=get(ini, "x", "initial."), y_m=get(ini, "y", "initial."), z_m=get(ini, "z", "initial."),
@@ -216,5 +256,5 @@ class GuidanceProblem:
             wind=wind, nodes=nodes, final_altitude_m=final_alt,
             t0_s=num(d.get("t0_s", 0.0), "t0_s"), weights=weights,
             eps_h_mps=None if d.get("eps_h") is None else num(d["eps_h"], "eps_h"),
-            eps_u_mps=None if d.get("eps_u") is None else num(d["eps_u"], "eps_u"),
+            eps_u_mps=None if d.get("eps_u") is None else num(d["eps_u"], "eps_u"), keep_out=keep_out,
         )

@@ -36,6 +36,8 @@ from .initial_guess import FAMILIES, guess_headings
 from .model import GL_NODES, DescentModel
 from .problem import GuidanceProblem
 
+KEEP_OUT_TOLERANCE_M = 0.01   # intrusion below this is numerical (the nodes keep an inflated radius)
+
 
 def reachable_miss_bound_m(disc) -> float:
     """Least miss any trajectory can have: the air mass carries the vehicle by the integrated wind,
@@ -43,6 +45,18 @@ def reachable_miss_bound_m(disc) -> float:
     that radius about the drifted start (the turn-rate bound only shrinks the set)."""
     drift = disc.x0 + disc.W.sum(axis=0)
     return max(0.0, float(np.hypot(*(disc.target - drift))) - float(disc.vq_w.sum()))
+
+
+def keep_out_intrusion_m(problem, path):
+    """Deepest point of the path (K x 2) inside any keep-out zone (0: the path stays out)."""
+    deepest = 0.0
+    for z in problem.keep_out:
+        deepest = max(deepest, z.radius_m - float(np.hypot(path[:, 0] - z.x_m, path[:, 1] - z.y_m).min()))
+    return deepest
+
+
+def target_in_keep_out(problem):
+    return any(z.contains(problem.target_x_m, problem.target_y_m) for z in problem.keep_out)
 
 
 def first_turn_rad(problem):
@@ -83,6 +97,7 @@ class Plan(ReferenceTrajectory):
     # no trajectory of the 4-DOF model can end closer to the target than this (see reachable_miss_bound_m)
     reachable_miss_lower_bound_m: float = 0.0
     starts: int = 1          # SCP starts this plan took (multi-start after a poor first plan)
+    keep_out_intrusion_m: float = 0.0   # deepest point of the flown path inside a keep-out zone
 
     def to_dict(self):
         arr = {k: getattr(self, k).tolist() for k in ("t", "x", "y", "z", "heading", "turn_rate")}
@@ -91,7 +106,8 @@ class Plan(ReferenceTrajectory):
                    terminal_miss_m=self.terminal_miss_m,
                    terminal_heading_error_rad=self.terminal_heading_error_rad,
                    converged=self.converged, status=self.status,
-                   reachable_miss_lower_bound_m=self.reachable_miss_lower_bound_m, starts=self.starts)
+                   reachable_miss_lower_bound_m=self.reachable_miss_lower_bound_m, starts=self.starts,
+                   keep_out_intrusion_m=self.keep_out_intrusion_m)
         return arr
 
 
@@ -128,6 +144,22 @@ class _Discretization:
         disp = (self.air_displacement(psi) if air is None else air) + self.W
         return np.vstack([self.x0, self.x0 + np.cumsum(disp, axis=0)])
 
+    def dense_path(self, psi, pos, samples=16):
+        """The flown path between the nodes (samples per step), for checks: heading linear in
+        time, the step's mean airspeed and its wind drift spread evenly (both vary < 1 % within a
+        step), anchored at the exact node positions pos."""
+        tau = np.arange(1, samples + 1) / samples
+        dpsi = wrap_pi(np.diff(psi))[:, None]
+        ang = psi[:-1, None] + dpsi * tau
+        length = (self.vt * self.dt)[:, None]
+        small = np.abs(dpsi) < 1e-9
+        safe = np.where(small, 1.0, dpsi)
+        ex = np.where(small, np.cos(psi[:-1, None]) * tau, (np.sin(ang) - np.sin(psi[:-1, None])) / safe)
+        ey = np.where(small, np.sin(psi[:-1, None]) * tau, (np.cos(psi[:-1, None]) - np.cos(ang)) / safe)
+        x = pos[:-1, 0:1] + length * ex + self.W[:, 0:1] * tau
+        y = pos[:-1, 1:2] + length * ey + self.W[:, 1:2] * tau
+        return np.vstack([pos[:1], np.column_stack([x.ravel(), y.ravel()])])
+
     def unit(self, psi):
         return np.stack([np.cos(psi), np.sin(psi)], axis=-1)
 
@@ -135,12 +167,14 @@ class _Discretization:
 class _ConicStructure:
     """Sparsity pattern and cones for N nodes; values are filled per plan / iteration."""
 
-    def __init__(self, nodes, band=1):
+    def __init__(self, nodes, band=1, zones=0):
         M = nodes - 1
         self.band = band   # P couples u_k with u_k+1 (turn rate), and u_k+2 with a turn-acceleration term
         self.M = M
-        self.n = 2 * M + 3
+        self.zones = zones
+        self.n = 2 * M + 3 + zones
         self.i_miss, self.i_head, self.i_eps = 2 * M, 2 * M + 1, 2 * M + 2
+        self.i_ko = 2 * M + 3 + np.arange(zones)    # intrusion slack of each keep-out zone
         iu = np.arange(M) * 2  # column of u_k (x), k = 1..M
         rows, cols, tags = [], [], []
 
@@ -184,7 +218,18 @@ class _ConicStructure:
             r = self.r_tr + 3 * k
             add(r + 1, iu[k], ("c", -1.0))
             add(r + 2, iu[k] + 1, ("c", -1.0))
-        self.m = self.r_tr + 3 * M
+        # keep-out (nonnegative rows, after the cones above): zone z, node k = 1..M:
+        # n_zk . (p_k - c_z) + s_z >= R_zk, with p_k = base_k + sum_i<=k B_ki u_i (exact discretization)
+        self.r_ko = self.r_tr + 3 * M
+        for z in range(zones):
+            for k in range(1, M + 1):
+                r = self.r_ko + z * M + (k - 1)
+                for i in range(1, k + 1):
+                    add(r, iu[i - 1], ("ko", z, k, i, 0))
+                    add(r, iu[i - 1] + 1, ("ko", z, k, i, 1))
+                add(r, self.i_ko[z], ("c", -1.0))
+            add(self.r_ko + zones * M + z, self.i_ko[z], ("c", -1.0))
+        self.m = self.r_ko + zones * (M + 1)
         rows, cols = np.array(rows), np.array(cols)
         # CSC ordering permutation of the COO entries
         ids = np.arange(1, len(rows) + 1, dtype=float)
@@ -202,6 +247,11 @@ class _ConicStructure:
         self.pos_lbx, self.pos_lby = csc_pos[self.idx_lbx], csc_pos[self.idx_lby]   # change per iteration
         self.tr_rows = self.r_tr + 3 * np.arange(M)
         self.cones = [clarabel.NonnegativeConeT(M + 2)] + [clarabel.SecondOrderConeT(3)] * (2 + 3 * M)
+        if zones:
+            self.cones.append(clarabel.NonnegativeConeT(zones * (M + 1)))
+            ko = [(i, t) for i, t in enumerate(tags) if t[0] == "ko"]
+            self.pos_ko = csc_pos[np.array([i for i, _ in ko])]
+            self.ko_z, self.ko_k, self.ko_i, self.ko_d = (np.array([t[j] for _, t in ko]) for j in (1, 2, 3, 4))
         # P: tridiagonal blocks over u (upper triangle)
         prow, pcol = [], []
         for k in range(M):
@@ -255,10 +305,13 @@ class ScpGuidance:
         self._held = {}          # per solver: the A and b data it holds (for partial updates)
         self._P_current = None   # the solver that holds the current plan's P (P is constant within a plan)
 
-    def _structure(self, nodes, band=1):
-        if (nodes, band) not in self._structs:
-            self._structs[(nodes, band)] = _ConicStructure(nodes, band)
-        return self._structs[(nodes, band)]
+    def _structure(self, nodes, band=1, zones=0):
+        if (nodes, band, zones) not in self._structs:
+            self._structs[(nodes, band, zones)] = _ConicStructure(nodes, band, zones)
+        return self._structs[(nodes, band, zones)]
+
+    def _problem_structure(self, problem):
+        return self._structure(problem.nodes, 2 if problem.weights.turn_accel > 0 else 1, len(problem.keep_out))
 
     # ------------------------------------------------------------------ data
     def _plan_data(self, problem, disc, cs):
@@ -278,7 +331,7 @@ class ScpGuidance:
         poff = np.repeat(-2.0 * c[1:], 2)
         P_vals = np.concatenate([pdiag.ravel(), poff])
         out = dict(c=c, rho=rho, beta=beta, P_vals=P_vals, eps_max=eps_max, acc=None,
-                   q_acc=0.0, offset_acc=0.0)
+                   q_acc=0.0, offset_acc=0.0, ko=self._keep_out_data(problem, disc, cs) if cs.zones else None)
         if cs.band >= 2:   # + 2 D^T G D (same-axis entries within two nodes: the band-2 pattern)
             D, g, const = out["acc"] = self._turn_accel_terms(problem, disc)
             H = 2.0 * D.T @ (g[:, None] * D)
@@ -286,6 +339,44 @@ class ScpGuidance:
             out["q_acc"] = 2.0 * D.T @ (g * const)
             out["offset_acc"] = float(const @ (g * const))
         return out
+
+    @staticmethod
+    def _keep_out_data(problem, disc, cs):
+        """Per plan: the coefficients B_ki of u_i in node position p_k, the zone centres, and the
+        radii the nodes must keep. A zone is only constrained at the nodes, so its radius R is
+        inflated per node so that the flown path between two nodes outside cannot cut it: a step
+        of length l turning at most dpsi bulges l dpsi / 8 off its chord, and a chord whose ends
+        are R + delta from the centre comes within sqrt((R + delta)^2 - l^2/4) of it, hence
+        delta = sqrt((R + bulge)^2 + l^2/4) - R (the larger of the two steps at a node)."""
+        dt, M = disc.dt, cs.M
+        i, k = cs.ko_i, cs.ko_k
+        B = 0.5 * dt[i - 1] + np.where(i < k, 0.5 * dt[np.minimum(i, M - 1)], 0.0)
+        centre = np.array([[z.x_m, z.y_m] for z in problem.keep_out])
+        radius = np.array([z.radius_m for z in problem.keep_out])
+        step = disc.vt * dt
+        bulge = step * disc.max_dpsi / 8.0
+        delta = np.sqrt((radius[:, None] + bulge[None, :]) ** 2 + step[None, :] ** 2 / 4.0) - radius[:, None]
+        node_delta = np.maximum(delta, np.append(delta[:, 1:], np.zeros((len(radius), 1)), axis=1))
+        return dict(B=B, centre=centre, radius=radius, node_radius=radius[:, None] + node_delta)
+
+    @staticmethod
+    def _keep_out_rows(cs, ko, disc, pos, defect, u0, beta0):
+        """A values and b of the keep-out rows, linearized at the flown path pos (N x 2): the
+        half-plane n . (p - c) >= R with n the unit vector from the centre to the flown node,
+        inside the disc's complement, so a solution with zero slack keeps every node out."""
+        rel = pos[None, 1:, :] - ko["centre"][:, None, :]                    # (Z, M, 2)
+        dist = np.hypot(rel[..., 0], rel[..., 1])
+        nvec = np.where(dist[..., None] > 1e-9, rel / np.maximum(dist, 1e-9)[..., None], np.array([1.0, 0.0]))
+        vals = -nvec[cs.ko_z, cs.ko_k - 1, cs.ko_d] * ko["B"]
+        base = disc.x0 + np.cumsum(disc.W + defect, axis=0) + beta0 * u0        # p_k without sum B u, k = 1..M
+        b = np.einsum("zkd,zkd->zk", nvec, base[None, :, :] - ko["centre"][:, None, :]) - ko["node_radius"]
+        return vals, b
+
+    @staticmethod
+    def _keep_out_excess(ko, pos):
+        """Per zone: how far the deepest node is inside its inflated radius (0 if all are out)."""
+        rel = pos[None, 1:, :] - ko["centre"][:, None, :]
+        return np.maximum(0.0, (ko["node_radius"] - np.hypot(rel[..., 0], rel[..., 1])).max(axis=1))
 
     @staticmethod
     def _turn_accel_terms(problem, disc):
@@ -371,7 +462,10 @@ class ScpGuidance:
         head = (math.hypot(math.cos(psi[-1]) - e_f[0], math.sin(psi[-1]) - e_f[1])
                 if problem.target_heading_rad is not None else 0.0)
         w = problem.weights
-        return w.miss * miss + w.heading * head + smooth, pos, miss
+        cost = w.miss * miss + w.heading * head + smooth
+        if d["ko"] is not None:
+            cost += w.keep_out * float(self._keep_out_excess(d["ko"], pos).sum())
+        return cost, pos, miss
 
     @staticmethod
     def _rate_limited(psi_guess, psi0, max_dpsi, wrap=True):
@@ -425,14 +519,14 @@ class ScpGuidance:
         plan. Distinct local optima are real: released overhead, the single-start plan never
         turns and misses by the 2.3 km it had to burn; on 40 optimality cases one plan missed by
         52 m turning right where turning left misses by 29 m. The extra starts stop at the first
-        plan on the target, after settings.extra_starts, or when the time budget is
+        plan that is not poor, after settings.extra_starts, or when the time budget is
         spent; each is a cold solve with the settings' iteration cap. The plan's diagnostics
         cover every start. The common case (the first plan reaches the target) stays single-start."""
         st = self.settings
         t_start = time.perf_counter()
         plan = self._solve(problem, warm_start, self._iteration_cap(max_iterations))
         if plan.status == "solver_failure" or not self._poor(problem, plan):
-            return self._verdict(plan)
+            return self._verdict(problem, plan)
         plans = [plan]
         for psi in self._ranked_starts(problem):
             time_left = st.time_budget_s - (time.perf_counter() - t_start)
@@ -440,7 +534,7 @@ class ScpGuidance:
                 break
             other = self._solve(problem, None, st.max_iterations, time_budget_s=time_left, initial_psi=psi)
             plans.append(other)
-            if other.terminal_miss_m <= st.reach_m:
+            if other.status != "solver_failure" and not self._poor(problem, other):
                 break
         solved = [p for p in plans if p.status != "solver_failure"]
         best = min(solved or plans, key=lambda p: p.cost)
@@ -448,20 +542,33 @@ class ScpGuidance:
         best.solve_time_s = time.perf_counter() - t_start
         best.iteration_times_s = [t for p in plans for t in p.iteration_times_s]
         best.starts = len(plans)
-        return self._verdict(best)
+        return self._verdict(problem, best)
 
     def _poor(self, problem, plan):
-        """The cheap global check: the plan misses by more than reach_m, and by more than the
-        reachable-set bound plus (when the target is out of reach) the loss of a half turn,
-        pi turn radii: the most that turning onto the best direction can cost."""
-        bound = plan.reachable_miss_lower_bound_m
+        """The cheap global check: the plan enters a keep-out zone, or misses by more than reach_m
+        and by more than the larger of the reachable-set bound and the keep-out floor (the target
+        in a zone), plus, when the target is out of reach, the loss of a half turn, pi turn radii:
+        the most that turning onto the best direction can cost."""
+        start_depth = keep_out_intrusion_m(problem, np.array([[problem.x_m, problem.y_m]]))
+        if plan.keep_out_intrusion_m > KEEP_OUT_TOLERANCE_M + start_depth:   # (a start inside is not the plan's)
+            return True
+        bound = max(plan.reachable_miss_lower_bound_m, self._keep_out_miss_floor_m(problem))
         turn_loss = math.pi * problem.airspeed_mps / problem.max_turn_rate_rps if bound > self.settings.reach_m else 0.0
         return plan.terminal_miss_m > self.settings.reach_m + bound + turn_loss
+
+    def _keep_out_miss_floor_m(self, problem):
+        """Least miss of a plan that keeps its last node out of the zones (inflated radius) the
+        target lies in; 0 when the target is in none."""
+        if not target_in_keep_out(problem):
+            return 0.0
+        disc = _Discretization(problem)
+        ko = self._keep_out_data(problem, disc, self._problem_structure(problem))
+        return float(np.max(ko["node_radius"][:, -1] - np.hypot(*(ko["centre"] - disc.target).T)))
 
     def _ranked_starts(self, problem):
         """Distinct initial headings for the extra starts, cheapest flown guess first."""
         disc = _Discretization(problem)
-        d = self._plan_data(problem, disc, self._structure(problem.nodes, 2 if problem.weights.turn_accel > 0 else 1))
+        d = self._plan_data(problem, disc, self._problem_structure(problem))
         psi_f = problem.target_heading_rad
         e_f = np.array([math.cos(psi_f), math.sin(psi_f)]) if psi_f is not None else np.zeros(2)
         guesses = [guess_headings(disc, problem.heading_rad, psi_f, pattern, sign) for pattern, sign in FAMILIES]
@@ -475,12 +582,17 @@ class ScpGuidance:
                 distinct.append(psi)
         return distinct
 
-    def _verdict(self, plan):
-        """Status `unreachable` when the reachable-set bound itself misses the target: the plan is
-        the best one found, and the bound says how far from the target any plan must end."""
+    def _verdict(self, problem, plan):
+        """Status `keep_out_violation` when the flown path enters a keep-out zone or the target
+        lies in one (the plan is the one with the least intrusion: the penalty prefers a miss);
+        `unreachable` when the reachable-set bound itself misses the target (the plan is the best
+        one found, and the bound says how far from the target any plan must end)."""
         reach = self.settings.reach_m
-        if plan.status != "solver_failure" and plan.reachable_miss_lower_bound_m > reach and \
-                plan.terminal_miss_m > reach:
+        if plan.status == "solver_failure":
+            return plan
+        if plan.keep_out_intrusion_m > KEEP_OUT_TOLERANCE_M or target_in_keep_out(problem):
+            plan.status = "keep_out_violation"
+        elif plan.reachable_miss_lower_bound_m > reach and plan.terminal_miss_m > reach:
             plan.status = "unreachable"
         return plan
 
@@ -493,7 +605,7 @@ class ScpGuidance:
         st = self.settings
         budget_s = st.time_budget_s if time_budget_s is None else time_budget_s
         disc = _Discretization(problem)
-        cs = self._structure(problem.nodes, 2 if problem.weights.turn_accel > 0 else 1)
+        cs = self._problem_structure(problem)
         d = self._plan_data(problem, disc, cs)
         psi_f = problem.target_heading_rad
         e_f = np.array([math.cos(psi_f), math.sin(psi_f)]) if psi_f is not None else np.zeros(2)
@@ -506,10 +618,12 @@ class ScpGuidance:
         ubar = disc.v[:, None] * disc.unit(psi)
         best_cost, best_pos, best_miss = self._true_cost(problem, disc, d, psi, e_f)
         best_psi = psi.copy()
+        pos_lin = best_pos      # flown path of the current iterate: the keep-out linearization point
 
         q = np.zeros(cs.n)
         q[0:2] = -2.0 * d["c"][0] * u0
         q[cs.i_miss], q[cs.i_head] = w.miss, alpha2
+        q[cs.i_ko] = w.keep_out
         offset = float(d["c"][0] * u0 @ u0)
         alpha5 = w.eps_h if w.eps_h is not None else 2.0 * w.miss * (disc.t[-1] - disc.t[0])
         # The conic solver sees the cost in metres of terminal miss (divided by alpha1): with
@@ -528,7 +642,7 @@ class ScpGuidance:
         cost_prev = best_cost
         status, iter_times = "max_iterations", []
         air_psi = None
-        key = (problem.nodes, cs.band)
+        key = (problem.nodes, cs.band, cs.zones)
         settled = lambda a, b: abs(a - b) <= st.rel_tol * abs(b) + st.abs_tol  # noqa: E731
         self._P_current = None   # a new plan: its P must be handed to the solver once
         for it in range(self._iteration_cap(max_iterations)):
@@ -545,6 +659,9 @@ class ScpGuidance:
             defect = air - 0.5 * disc.dt[:, None] * (ubar[:-1] + ubar[1:])
             A_data = self._A_iteration(cs, A_plan, nhat)
             b = self._b_iteration(cs, b_plan, miss_const, defect, ubar)
+            if cs.zones:
+                A_data[cs.pos_ko], ko_b = self._keep_out_rows(cs, d["ko"], disc, pos_lin, defect, u0, d["beta"][0])
+                b[cs.r_ko:cs.r_ko + cs.zones * cs.M] = ko_b.ravel()
             q[cs.i_eps] = alpha5 if phase == 2 else 0.0
             sol, solver = self._solve_conic(key, cs, P, q * scale, A_data, b, solver)
             iters += 1
@@ -558,6 +675,7 @@ class ScpGuidance:
             j = float(sol.obj_val) / scale + offset
             air_psi = disc.air_displacement(psi)   # reused by the next iteration's defect
             cost, pos, miss = self._true_cost(problem, disc, d, psi, e_f, air_psi)
+            pos_lin = pos
             if cost <= best_cost or phase == 2:
                 best_cost, best_pos, best_miss, best_psi = cost, pos, miss, psi.copy()
             iter_times.append(time.perf_counter() - ti)
@@ -625,4 +743,5 @@ class ScpGuidance:
                     cost=float(cost), terminal_miss_m=float(miss), terminal_heading_error_rad=head_err,
                     converged=converged, status=status, target_x_m=problem.target_x_m,
                     target_y_m=problem.target_y_m, target_heading_rad=problem.target_heading_rad,
-                    reachable_miss_lower_bound_m=reachable_miss_bound_m(disc))
+                    reachable_miss_lower_bound_m=reachable_miss_bound_m(disc),
+                    keep_out_intrusion_m=keep_out_intrusion_m(problem, disc.dense_path(psi, pos)))
