@@ -7,6 +7,7 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -362,3 +363,74 @@ def test_a_restarted_guidance_plans_from_the_first_sample_it_gets(ros_context):
     t, pos, plan = state["calls"][0]
     assert t > state["killed_at"] and plan is not None              # the first sample gives a plan
     assert (plan.x[0], plan.y[0]) == pytest.approx((pos[0], pos[1]))  # from the current state
+
+
+def test_keep_out_zones_from_the_parameter_and_the_topic(ros_context):
+    """Zones come from the `keep_out` parameter (at start and in flight) and from the keep_out
+    topic; bad zones are refused (parameter) or rejected with a diagnostic (topic), never used."""
+    from parafoil_guidance.core.problem import KeepOutZone
+    from parafoil_guidance.node import GuidanceNode
+    from rclpy.parameter import Parameter
+    from std_msgs.msg import Float64MultiArray
+    g = GuidanceNode(context=ros_context, parameter_overrides=[Parameter("keep_out", value=[10.0, 20.0, 30.0])])
+    try:
+        assert g.guidance.keep_out == (KeepOutZone(10.0, 20.0, 30.0),)
+        r = g.set_parameters([Parameter("keep_out", value=[1.0, 2.0])])
+        assert not r[0].successful and "triples" in r[0].reason
+        assert g.guidance.keep_out == (KeepOutZone(10.0, 20.0, 30.0),)
+        assert g.set_parameters([Parameter("keep_out", value=[5.0, 5.0, 50.0, -5.0, 0.0, 1.0])])[0].successful
+        assert len(g.guidance.keep_out) == 2
+        g._on_keep_out(Float64MultiArray(data=[0.0, 0.0, float("nan")]))
+        assert len(g.guidance.keep_out) == 2 and "keep-out zones rejected" in g.guidance.last_error
+        g._on_keep_out(Float64MultiArray(data=[]))
+        assert g.guidance.keep_out == ()
+    finally:
+        g.close()
+        g.destroy_node()
+    with pytest.raises(Exception, match="keep_out"):
+        GuidanceNode(context=ros_context, parameter_overrides=[Parameter("keep_out", value=[0.0, 0.0, -3.0])])
+
+
+def test_a_flight_through_ros_keeps_out_of_a_zone_and_the_bag_shows_it(ros_context, tmp_path):
+    """A zone on the free flight's path (found by flying it first): the flight with the zone as a
+    node parameter goes round it, and the bag holds the zone (active set and outline) and plans
+    that keep out of it."""
+    from nav_msgs.msg import Odometry, Path
+    from parafoil_bringup.compose import fly
+    from parafoil_bringup.core.bag import read_bag
+    from rclpy.serialization import deserialize_message
+    from std_msgs.msg import Float64MultiArray
+    sim = {"seed": 4, "initial_z_m": 250.0}
+
+    def track(bag):
+        xy = [(m.pose.pose.position.x, m.pose.pose.position.y)
+              for topic, _, _, data in read_bag(str(bag)) if topic == "/parafoil/odom"
+              for m in [deserialize_message(data, Odometry)]]
+        return np.array(xy)
+
+    free = fly(ros_context, sim_params=sim, bag_dir=tmp_path / "free", timeout_wall_s=240.0)
+    assert free is not None
+    xy = track(tmp_path / "free")
+    centre = xy[len(xy) // 3]
+    radius = 25.0
+    zone = [float(centre[0]), float(centre[1]), radius]
+    res = fly(ros_context, sim_params=sim, guidance_params={"keep_out": zone}, bag_dir=tmp_path / "zone",
+              timeout_wall_s=240.0)
+    assert res is not None and math.isfinite(res["miss_m"])
+    msgs = read_bag(str(tmp_path / "zone"))
+    active = [deserialize_message(d, Float64MultiArray) for t, _, _, d in msgs
+              if t == "/parafoil/guidance/keep_out_active"]
+    outline = [deserialize_message(d, Path) for t, _, _, d in msgs if t == "/parafoil/guidance/keep_out_outline"]
+    plans = [deserialize_message(d, Path) for t, _, _, d in msgs if t == "/parafoil/guidance/path"]
+    assert active and list(active[-1].data) == pytest.approx(zone)
+    assert outline and all(abs(math.hypot(p.pose.position.x - zone[0], p.pose.position.y - zone[1]) - radius) < 1e-6
+                           for p in outline[0].poses)
+    assert plans
+    for p in plans:
+        d = [math.hypot(q.pose.position.x - zone[0], q.pose.position.y - zone[1]) for q in p.poses]
+        assert min(d) >= radius, "a plan node inside the zone"
+    flown = track(tmp_path / "zone")
+    print(f"free flight through the zone centre; with the zone: closest approach "
+          f"{np.hypot(*(flown - centre).T).min():.1f} m (radius {radius} m), miss {res['miss_m']:.1f} m "
+          f"(free {free['miss_m']:.1f} m)")
+    assert np.hypot(*(flown - centre).T).min() >= radius

@@ -44,6 +44,9 @@ TOPIC = {
     "heading_cmd": "/parafoil/guidance/heading_cmd",
     "guidance_diag": "/parafoil/guidance/diagnostics",
     "target": "/parafoil/target",
+    "keep_out": "/parafoil/guidance/keep_out",                 # in: zones, std_msgs/Float64MultiArray [x, y, r]*
+    "keep_out_active": "/parafoil/guidance/keep_out_active",   # out (latched): the zones the plans keep out of
+    "keep_out_outline": "/parafoil/guidance/keep_out_outline", # out (latched): a closed nav_msgs/Path per zone
     "control_diag": "/parafoil/control/diagnostics",
 }
 WORLD_FRAME = "map"
@@ -139,6 +142,25 @@ def wind_profile_from_msg(m):
 
 
 # ---------------------------------------------------------------------------- plans
+def circle_path_msg(x_m, y_m, radius_m, z_m=0.0, points=48, stamp_s=0.0):
+    """A closed nav_msgs/Path around a circle (a keep-out zone's outline, for RViz and bags)."""
+    import math
+
+    from geometry_msgs.msg import PoseStamped
+    from nav_msgs.msg import Path
+    path = Path()
+    path.header.stamp, path.header.frame_id = to_stamp(stamp_s), WORLD_FRAME
+    for k in range(points + 1):
+        a = 2.0 * math.pi * k / points
+        ps = PoseStamped()
+        ps.header = path.header
+        ps.pose.position.x, ps.pose.position.y, ps.pose.position.z = (x_m + radius_m * math.cos(a),
+                                                                      y_m + radius_m * math.sin(a), z_m)
+        ps.pose.orientation = yaw_quaternion(a + 0.5 * math.pi)
+        path.poses.append(ps)
+    return path
+
+
 def plan_msgs(plan, stamp_s=None):
     """(nav_msgs/Path, trajectory_msgs/MultiDOFJointTrajectory) of a ReferenceTrajectory."""
     from builtin_interfaces.msg import Duration

@@ -17,6 +17,8 @@ from parafoil_common.core import HeadingCommand, StampGate
 from parafoil_common.core.settings import SettingsError, setting
 from parafoil_common.ros_interface import (
     TOPIC,
+    ParameterError,
+    circle_path_msg,
     declare_settings,
     diagnostic_array,
     heading_command_msg,
@@ -30,7 +32,8 @@ from parafoil_common.ros_interface import (
 )
 from rclpy.node import Node
 
-from .core import EmSettings, EnergyManagementGuidance, Replanner, ReplanSettings, ScpSettings
+from .core import EmSettings, EnergyManagementGuidance, ProblemError, Replanner, ReplanSettings, ScpSettings
+from .core.problem import MAX_KEEP_OUT_ZONES, keep_out_from_triples, keep_out_to_triples
 
 
 @dataclass
@@ -69,6 +72,8 @@ class GuidanceNode(Node):
         self.create_subscription(Odometry, TOPIC["odom"], self._on_odom, reliable_qos())
         self.create_subscription(Float64MultiArray, TOPIC["wind_profile"], self._on_wind, latched_qos())
         self.create_subscription(PointStamped, TOPIC["target"], self._on_target, reliable_qos())
+        if self.kind == "scp":
+            self._init_keep_out(Float64MultiArray, Path)
         self.wind = None
         self.stamps = StampGate()          # no plan from a sample out of time order
         self._cv = threading.Condition()
@@ -78,6 +83,54 @@ class GuidanceNode(Node):
         self._worker = threading.Thread(target=self._work, name="scp", daemon=True)
         self._worker.start()
         self.get_logger().info(f"guidance: {describe}, target ({settings.target_x_m}, {settings.target_y_m})")
+
+    def _init_keep_out(self, Float64MultiArray, Path):
+        """Keep-out zones from the `keep_out` parameter (settable in flight) and the keep_out topic
+        (the newest set wins), both flat [x, y, radius_m]* ENU m; the active set is republished
+        (latched) as the same array and as one closed nav_msgs/Path outline per zone."""
+        from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+        from rclpy.parameter import Parameter
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        self._Float64MultiArray = Float64MultiArray
+        self.pub_keep_out = self.create_publisher(Float64MultiArray, TOPIC["keep_out_active"], latched_qos())
+        outline_qos = QoSProfile(depth=MAX_KEEP_OUT_ZONES, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+                                 reliability=ReliabilityPolicy.RELIABLE)
+        self.pub_outline = self.create_publisher(Path, TOPIC["keep_out_outline"], outline_qos)
+        value = self.declare_parameter("keep_out", Parameter.Type.DOUBLE_ARRAY, ParameterDescriptor(
+            description="keep-out zones [x1, y1, r1, x2, ...] (ENU m, map); settable in flight")).value
+        try:
+            self._set_keep_out(keep_out_from_triples(value), "parameter")
+        except ProblemError as e:
+            raise ParameterError(f"parameter 'keep_out': {e}") from e
+
+        def on_set(params):
+            for p in params:
+                if p.name == "keep_out":
+                    try:
+                        self._set_keep_out(keep_out_from_triples(p.value), "parameter")
+                    except ProblemError as e:
+                        return SetParametersResult(successful=False, reason=str(e))
+            return SetParametersResult(successful=True)
+
+        self.add_on_set_parameters_callback(on_set)
+        self.create_subscription(Float64MultiArray, TOPIC["keep_out"], self._on_keep_out, latched_qos())
+
+    def _on_keep_out(self, msg):
+        try:
+            self._set_keep_out(keep_out_from_triples(msg.data), "topic")
+        except ProblemError as e:
+            self.get_logger().error(f"guidance: keep-out zones ignored: {e}")
+            self.guidance.last_error = f"keep-out zones rejected: {e}"
+
+    def _set_keep_out(self, zones, source):
+        self.guidance.set_keep_out(zones)
+        self.pub_keep_out.publish(self._Float64MultiArray(data=keep_out_to_triples(zones)))
+        stamp = self.get_clock().now().nanoseconds * 1e-9
+        for z in zones:
+            self.pub_outline.publish(circle_path_msg(z.x_m, z.y_m, z.radius_m, stamp_s=stamp))
+        if zones or source == "topic":
+            self.get_logger().info(f"guidance: {len(zones)} keep-out zone(s) from the {source}: " + ", ".join(
+                f"({z.x_m:.0f}, {z.y_m:.0f}) r {z.radius_m:.0f} m" for z in zones))
 
     def _on_wind(self, msg):
         try:
@@ -160,7 +213,9 @@ class GuidanceNode(Node):
                           iteration_times_ms=[x * 1e3 for x in plan.iteration_times_s],
                           cost=plan.cost, terminal_miss_m=plan.terminal_miss_m,
                           terminal_heading_error_rad=plan.terminal_heading_error_rad, converged=plan.converged,
-                          status=plan.status, reachable_miss_lower_bound_m=plan.reachable_miss_lower_bound_m)
+                          status=plan.status, reachable_miss_lower_bound_m=plan.reachable_miss_lower_bound_m,
+                          starts=plan.starts, keep_out_zones=len(self.guidance.keep_out),
+                          keep_out_intrusion_m=plan.keep_out_intrusion_m)
         if self.guidance.last_error:
             values["last_error"] = self.guidance.last_error
             self.guidance.last_error = ""

@@ -92,6 +92,22 @@ class KeepOutZone:
         return math.hypot(x_m - self.x_m, y_m - self.y_m) < self.radius_m
 
 
+def keep_out_from_triples(values) -> tuple:
+    """Zones from a flat [x1, y1, r1, x2, y2, r2, ...] (ENU m): the layout of the guidance node's
+    keep_out parameter and topic (std_msgs/Float64MultiArray). ProblemError says why not."""
+    values = [] if values is None else list(values)
+    if len(values) % 3:
+        raise ProblemError(f"keep_out needs x, y, radius_m triples (got {len(values)} numbers)")
+    if len(values) // 3 > MAX_KEEP_OUT_ZONES:
+        raise ProblemError(f"at most {MAX_KEEP_OUT_ZONES} keep-out zones (got {len(values) // 3})")
+    return tuple(KeepOutZone(*(float(v) if _is_real(v) else v for v in values[i:i + 3]))
+                 for i in range(0, len(values), 3))
+
+
+def keep_out_to_triples(zones) -> list:
+    return [v for z in zones for v in (z.x_m, z.y_m, z.radius_m)]
+
+
 @dataclass(frozen=True)
 class GuidanceProblem:
     x_m: float

@@ -83,6 +83,12 @@ class Replanner:
         self.t_filter = None
         self.history: list[PlanRecord] = []
         self.last_error = ""
+        self.keep_out: tuple = ()          # KeepOutZone, ...: every plan keeps out of them
+
+    def set_keep_out(self, zones):
+        """New keep-out zones (a tuple of KeepOutZone): replan at the next sample."""
+        self.keep_out = tuple(zones)
+        self.t_last = -math.inf
 
     @property
     def output(self) -> Plan | None:
@@ -167,7 +173,7 @@ class Replanner:
                                 turn_accel=self.s.turn_accel_weight),
                 turn_rate_rps=self.plan.sample(t).turn_rate_rps if self.plan is not None else None,
                 nodes=self.s.nodes, t0_s=float(t), final_approach_s=self.s.final_approach_s,
-                final_approach_turn_rate_rps=self.s.final_approach_turn_rate_rps)
+                final_approach_turn_rate_rps=self.s.final_approach_turn_rate_rps, keep_out=self.keep_out)
         except ProblemError as e:
             self.last_error = f"problem rejected: {e}"
             return None
