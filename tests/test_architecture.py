@@ -42,14 +42,15 @@ def _package_imports(pkg, kind):
     benchmarks/)."""
     base = os.path.join(ROOT, pkg)
     dirs = [os.path.join(base, d) for d in ((pkg, "launch") if kind == "run" else ("test", "benchmarks"))]
-    found = set()
+    found, own = set(), set()   # own: the modules of those directories (a test importing a sibling test's helper)
     for d in dirs:
         for dirpath, _, files in os.walk(d):
             for f in files:
                 if f.endswith(".py"):
                     found |= _imports(os.path.join(dirpath, f))
+                    own.add(f[:-3])
     stdlib = set(sys.stdlib_module_names)
-    return {n for n in found if n not in stdlib and n != pkg and n not in ("setuptools",)}
+    return {n for n in found if n not in stdlib | own and n != pkg and n not in ("setuptools",)}
 
 
 def _manifest(pkg):
