@@ -39,19 +39,16 @@ def deepest_m(problem, x, y):
 
 
 @pytest.mark.parametrize("zones,x,z,wind", [
-    ([(-750.0, 0.0, 150.0)], -1500.0, 1000.0, (0.0, 0.0)),            # on the direct path
-    ([(None, None, 60.0)], -1250.0, 600.0, (0.0, 0.0)),               # low: 155 m of path to spare, a
-                                                                       # zone on the free plan's path
-    ([(-750.0, 0.0, 150.0), (-300.0, 60.0, 80.0)], -1500.0, 1000.0, (0.0, 0.0)),
-    ([(-750.0, 0.0, 150.0)], -1500.0, 1000.0, (-5.0, 2.0)),           # in wind
+    # zones as (fraction of the free plan's flight, radius): centred on the path the plan flies without them
+    ([(0.5, 150.0)], -1500.0, 1000.0, (0.0, 0.0)),
+    ([(0.5, 60.0)], -1250.0, 600.0, (0.0, 0.0)),                  # low: 155 m of path to spare
+    ([(0.4, 150.0), (0.8, 80.0)], -1500.0, 1000.0, (0.0, 0.0)),
+    ([(0.5, 150.0)], -1500.0, 1000.0, (-5.0, 2.0)),                # in wind
 ])
-def test_zone_on_the_direct_path_is_avoided(zones, x, z, wind):
+def test_zone_on_the_free_path_is_avoided(zones, x, z, wind):
     free = ScpGuidance().solve(problem_with([], x=x, z=z, wind=wind))
-    if zones[0][0] is None:
-        k = len(free.t) // 2
-        zones = [(float(free.x[k]), float(free.y[k]), zones[0][2])]
+    zones = [(float(free.x[k]), float(free.y[k]), r) for f, r in zones for k in [int(f * (len(free.t) - 1))]]
     problem = problem_with(zones, x=x, z=z, wind=wind)
-    assert deepest_m(problem, *reflown_path(problem, free)) > 0.0      # without the zone, the plan crosses it
     plan = ScpGuidance().solve(problem)
     check_plan(problem, plan)
     x, y = reflown_path(problem, plan)
