@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EXAMPLE = json.load(open(os.path.join(ROOT, "parafoil_guidance", "config", "example_problem.json")))
+KEEP_OUT_EXAMPLE = json.load(open(os.path.join(ROOT, "parafoil_guidance", "config", "example_keep_out.json")))
 SNOWFLAKE = yaml.safe_load(open(os.path.join(ROOT, "parafoil_sim", "parafoil_sim", "core", "vehicle", "data",
                                              "snowflake.yaml")))
 # CI: 60 derandomized examples per interface (reproducible, a few seconds); PARAFOIL_FUZZ_EXAMPLES=N
@@ -68,6 +69,27 @@ def test_plan_json_gives_a_problem_error_or_a_finite_plan(m):
     plan = ScpGuidance().solve(problem)
     assert plan.status
     assert np.all(np.isfinite(plan.x)) and np.all(np.isfinite(plan.y)) and np.all(np.isfinite(plan.heading))
+
+
+@FUZZ
+@given(st.one_of(st.none(), st.integers(0, 1)), st.sampled_from(["x", "y", "radius_m"]),
+       st.sampled_from(["set", "drop", "extra"]), hostile_values)
+def test_keep_out_json_gives_a_problem_error_or_a_finite_plan(zone, key, action, value):
+    """Hostile keep-out zones: one field of a zone set, dropped or added, or the whole list replaced."""
+    from parafoil_guidance.core import GuidanceProblem, ProblemError, ScpGuidance
+    d = copy.deepcopy(KEEP_OUT_EXAMPLE)
+    if zone is None:
+        d["keep_out"] = value
+    else:
+        d = _mutate(d, ("keep_out", zone, key), action, value)
+    try:
+        problem = GuidanceProblem.from_dict(d)
+    except ProblemError as e:
+        assert str(e) and "\n" not in str(e)
+        return
+    plan = ScpGuidance().solve(problem)
+    assert plan.status in ("converged", "max_iterations", "time_budget", "unreachable", "keep_out_violation")
+    assert np.all(np.isfinite(plan.x)) and np.all(np.isfinite(plan.y)) and math.isfinite(plan.keep_out_intrusion_m)
 
 
 @settings(max_examples=25, deadline=None)
