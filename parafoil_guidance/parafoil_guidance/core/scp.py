@@ -528,7 +528,7 @@ class ScpGuidance:
         st = self.settings
         t_start = time.perf_counter()
         plan = self._solve(problem, warm_start, self._iteration_cap(max_iterations))
-        if plan.status == "solver_failure" or not self._poor(problem, plan):
+        if plan.status == "solver_failure" or not self._poor(problem, plan, warm=warm_start is not None):
             return self._verdict(problem, plan)
         plans = [plan]
         for psi in self._ranked_starts(problem):
@@ -547,17 +547,22 @@ class ScpGuidance:
         best.starts = len(plans)
         return self._verdict(problem, best)
 
-    def _poor(self, problem, plan):
+    def _poor(self, problem, plan, warm=False):
         """The cheap global check: the plan enters a keep-out zone, or misses by more than reach_m
         and by more than the larger of the reachable-set bound and the keep-out floor (the target
         in a zone), plus, when the target is out of reach, the loss of a half turn, pi turn radii:
-        the most that turning onto the best direction can cost."""
+        the most that turning onto the best direction can cost (and, for a warm replan, plus a
+        turn radius)."""
         start_depth = keep_out_intrusion_m(problem, np.array([[problem.x_m, problem.y_m]]))
         if plan.keep_out_intrusion_m > KEEP_OUT_TOLERANCE_M + start_depth:   # (a start inside is not the plan's)
             return True
         bound = max(plan.reachable_miss_lower_bound_m, self._keep_out_miss_floor_m(problem))
         turn_loss = math.pi * problem.airspeed_mps / problem.max_turn_rate_rps if bound > self.settings.reach_m else 0.0
-        return plan.terminal_miss_m > self.settings.reach_m + bound + turn_loss
+        # a warm replan is a real-time iteration: capped at a few iterations, it may still be
+        # converging (the next replan continues it), so it is poor only when it ends more than a
+        # turn radius further away than it must: it settled in the wrong basin
+        radius = problem.airspeed_mps / problem.max_turn_rate_rps if warm else 0.0
+        return plan.terminal_miss_m > self.settings.reach_m + bound + turn_loss + radius
 
     def _keep_out_miss_floor_m(self, problem):
         """Least miss of a plan that keeps its last node out of the zones (inflated radius) the
