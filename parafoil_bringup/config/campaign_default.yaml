@@ -26,3 +26,5 @@ forecast_random_mps: 0.0
 replan: {}                         # ReplanSettings overrides (parafoil_guidance/core/replanner.py)
 gains: {}                          # ControllerGains overrides (parafoil_control/core/tracking.py)
 wind_estimator: {}                 # WindEstimatorSettings overrides (parafoil_guidance/core/wind_estimator.py)
+faults: {}                         # faults (campaign_faults.yaml): gnss_outage_s, brake_jam, rigging_asymmetry,
+                                   # turn_rate_scale, nav_outlier_rate_hz; absent = off

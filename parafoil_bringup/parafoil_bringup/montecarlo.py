@@ -16,7 +16,7 @@ import signal
 import sys
 import time
 
-from .core.campaign import CampaignError, load_campaign, scenario, statistics
+from .core.campaign import CampaignError, campaign_cases, load_campaign, scenario, statistics
 from .core.closed_loop import run
 from .core.executors import BACKENDS
 from .core.run_log import CAMPAIGN_FILE, RUNS_FILE, RunLog, campaign_key, read_runs
@@ -162,34 +162,87 @@ def main(argv=None):
         print("montecarlo: --scheduler goes with --backend dask", file=sys.stderr)
         return 2
     try:
-        cfg = load_campaign(args.campaign)
+        cases = campaign_cases(args.campaign)
+        cfgs = ({name: load_campaign(args.campaign, overrides) for name, overrides in cases.items()} if cases
+                else {None: load_campaign(args.campaign)})
     except CampaignError as e:
         print(f"montecarlo: {e}", file=sys.stderr)
         return 2
+    _stop_on_signals()
+    results = {}
+    for name, cfg in cfgs.items():
+        out = args.out if name is None else os.path.join(args.out, name)
+        results[name] = _campaign(cfg, args, out, name)
+        if results[name][3]:   # interrupted
+            break
+    if cases:
+        flat = _cases_table(results, args.out)
+    else:
+        flat = results[None][1]
+    print(json.dumps(flat))
+    if any(r[3] for r in results.values()):
+        return 130
+    return 1 if any(r[2] for r in results.values()) else 0
+
+
+def _cases_table(results, out_dir):
+    """DIR/cases.md and DIR/cases.json: per case and guidance, the figures against the first case
+    (the baseline), crashes, and how many runs were flagged with a fault."""
+    names = list(results)
+    base = names[0]
+    rows, flat = [], {}
+    for name in names:
+        stats = results[name][0]
+        for g, st in stats.items():
+            if not isinstance(st, dict):     # (the EM/SCP ratio)
+                continue
+            b = results[base][0].get(g, {})
+            nan = float("nan")
+            ratio = st.get("median_miss_m", nan) / b["median_miss_m"] if b.get("median_miss_m") else nan
+            rows.append(f"| {name} | {g} | {st.get('runs', 0)} | {st.get('median_miss_m', float('nan')):.2f} | "
+                        f"{st.get('p95_miss_m', float('nan')):.2f} | {st.get('max_miss_m', float('nan')):.2f} | "
+                        f"{ratio:.2f} | {st.get('runs_with_flags', 0)} | {st.get('crashed_runs', 0)} |")
+            for k in ("median_miss_m", "p95_miss_m", "max_miss_m"):
+                flat[f"{name}_{g}_{k}"] = round(st.get(k, float("nan")), 2)
+            flat[f"{name}_{g}_median_over_{base}"] = round(ratio, 3)
+            flat[f"{name}_{g}_crashed_runs"] = st.get("crashed_runs", 0)
+            flat[f"{name}_{g}_flagged_runs"] = st.get("runs_with_flags", 0)
+    table = ["| case | guidance | runs | median miss (m) | p95 (m) | max (m) | median / " + base +
+             " | runs flagged | crashed |", "|---|---|---|---|---|---|---|---|---|"] + rows
+    with open(os.path.join(out_dir, "cases.md"), "w") as f:
+        f.write("\n".join(table) + "\n")
+    with open(os.path.join(out_dir, "cases.json"), "w") as f:
+        json.dump(flat, f, indent=1)
+    print("\n".join(table), file=sys.stderr)
+    return flat
+
+
+def _campaign(cfg, args, out_dir, name=None):
+    """One campaign (one case of a multi-case file) into out_dir: (stats, flat figures, crashed, interrupted)."""
     guidances = ("scp", "em") if args.guidance == "both" else (args.guidance,)
     keys = {g: campaign_key(cfg, g) for g in guidances}
-    os.makedirs(args.out, exist_ok=True)
-    runs_path = os.path.join(args.out, RUNS_FILE)
+    os.makedirs(out_dir, exist_ok=True)
+    runs_path = os.path.join(out_dir, RUNS_FILE)
     done = set()
     if args.resume:
         records, warnings = read_runs(runs_path)
         for w in warnings:
             print(f"montecarlo: warning: {w}", file=sys.stderr)
         done = {(r["guidance"], r["seed"]) for r in records if r.get("campaign_key") == keys.get(r.get("guidance"))}
-    with open(os.path.join(args.out, CAMPAIGN_FILE), "w") as f:
+    with open(os.path.join(out_dir, CAMPAIGN_FILE), "w") as f:
         json.dump({"campaign": cfg, "guidances": list(guidances), "seed": args.seed, "runs": args.runs,
                    "jobs": args.jobs, "keys": keys}, f, indent=1)
     jobs = [j for g in guidances for j in campaign_jobs(cfg, g, range(args.seed, args.seed + args.runs),
                                                           KEEP_TRAJECTORIES) if (g, j[1]) not in done]
+    label = (args.campaign or "default") + (f" case {name}" if name else "")
     print(f"montecarlo: {args.runs} runs x {', '.join(guidances)} on {args.jobs} {args.backend} workers, campaign "
-          f"{args.campaign or 'default'}, out {args.out}" + (f"; resuming: {len(done)} runs already done"
-                                                             if args.resume else ""), file=sys.stderr, flush=True)
+          f"{label}, out {out_dir}" + (f"; resuming: {len(done)} runs already done"
+                                       if args.resume else ""), file=sys.stderr, flush=True)
     log = RunLog(runs_path, resume=args.resume)
     t0 = time.perf_counter()
     bar = None if args.no_progress else _progress(len(guidances) * args.runs, len(done))
     backend = BACKENDS[args.backend]
     extra = {"scheduler": args.scheduler} if args.backend == "dask" else {}
-    _stop_on_signals()
     interrupted = False
     try:
         for r in backend(_one, jobs, args.jobs, failed_run, **extra):
@@ -206,11 +259,17 @@ def main(argv=None):
         if bar is not None:
             bar.close()
     wall = time.perf_counter() - t0
-    stats, flat, crashed = summarize(args.out, wall)
+    stats, flat, crashed = summarize(out_dir, wall)
+    if len(guidances) == 1:
+        stats = {guidances[0]: stats_of(out_dir, guidances[0])}
     print(f"montecarlo: wall {wall:.0f} s; {runs_path}, summary.json, dispersion_cdf.png, trajectories.png",
           file=sys.stderr)
-    print(json.dumps(flat))
-    return 130 if interrupted else (1 if crashed else 0)
+    return stats, flat, crashed, interrupted
+
+
+def stats_of(out_dir, guidance):
+    with open(os.path.join(out_dir, guidance, "summary.json")) as f:
+        return json.load(f)["stats"]
 
 
 if __name__ == "__main__":

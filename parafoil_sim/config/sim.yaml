@@ -20,6 +20,13 @@ parafoil_sim:
     nav_heading_std_rad: 0.0  # navigation heading noise (rad)
     nav_latency_s: 0.0  # navigation latency; odometry is stamped with the measurement time (s)
     forecast_random_mps: 0.0  # random error of the known wind profile (m/s)
+    gnss_outage_s: 0.0  # fault: GNSS outage, position and velocity unavailable for this long (s)
+    gnss_outage_altitude_m: 0.0  # fault: the GNSS outage starts at this altitude on the way down (m)
+    brake_jam: none  # fault: this brake freezes where it is
+    brake_jam_altitude_m: 0.0  # fault: the brake jams at this altitude on the way down (m)
+    rigging_asymmetry: 0.0  # fault: asymmetric brake offset the G&C do not know (normalized deflection, + = right turn)
+    turn_rate_scale: 1.0  # fault: scale of the plant's turn response (Clda, Cnda)
+    nav_outlier_rate_hz: 0.0  # fault: navigation outliers (10-50 m, 10-40 deg) per second
     # SimNodeSettings
     nav_rate_hz: 10.0  # navigation / control rate (Hz)
     rate_factor: 0.0  # x real time; 0 = as fast as the other nodes answer

@@ -21,6 +21,12 @@ from parafoil_sim.core.vehicle import VehicleError, resolve_vehicle
 from .closed_loop import Scenario
 
 DEFAULT_FILE = "campaign_default.yaml"
+# faults: section keys (core/faults.py); each [low, high] uniform or a number; absent = off.
+# brake_jam is the probability that a run gets the jam.
+FAULT_KEYS = ("gnss_outage_s", "brake_jam", "rigging_asymmetry", "turn_rate_scale", "nav_outlier_rate_hz")
+FAULT_RANGES = {"gnss_outage_s": (0.0, 600.0), "brake_jam": (0.0, 1.0), "rigging_asymmetry": (-0.5, 0.5),
+                "turn_rate_scale": (0.2, 3.0), "nav_outlier_rate_hz": (0.0, 10.0)}
+MIN_FAULT_ALTITUDE_M = {"gnss_outage_s": 50.0, "brake_jam": 20.0}   # faults start anywhere above these
 _SETTINGS = {"replan": ReplanSettings, "gains": ControllerGains, "wind_estimator": WindEstimatorSettings}
 TURBULENCE_LEVELS = ("none", "light", "moderate", "severe")
 
@@ -59,6 +65,7 @@ def load_campaign(path=None, overrides=None):
     cfg = copy.deepcopy(defaults)
     if path:
         data = _read(path)
+        data.pop("cases", None)    # a multi-case file: campaign_cases() reads them
         v = data.get("vehicle")
         if isinstance(v, str) and not os.path.isabs(v):   # a vehicle file next to the campaign file
             beside = os.path.join(os.path.dirname(os.path.abspath(path)), v)
@@ -87,6 +94,7 @@ def load_campaign(path=None, overrides=None):
         raise CampaignError(f"vehicle: {e}") from None
     if cfg["turbulence"] not in TURBULENCE_LEVELS:
         raise CampaignError(f"turbulence must be none|light|moderate|severe (got {cfg['turbulence']!r})")
+    cfg["faults"] = _faults(cfg.get("faults") or {})
     for k, settings in _SETTINGS.items():
         if not isinstance(cfg[k], dict):
             raise CampaignError(f"{k} must be a mapping")
@@ -95,6 +103,68 @@ def load_campaign(path=None, overrides=None):
         except SettingsError as e:
             raise CampaignError(str(e)) from e
     return cfg
+
+
+def campaign_cases(path):
+    """{case name: overrides} of a multi-case campaign file (its `cases:` mapping), else None.
+    Each case is the file's campaign updated by the case's keys (e.g. campaign_faults.yaml: the
+    no-fault baseline, each fault alone, all together)."""
+    if not path:
+        return None
+    cases = _read(path).get("cases")
+    if cases is None:
+        return None
+    if not isinstance(cases, dict) or not cases or not all(isinstance(v, dict) for v in cases.values()):
+        raise CampaignError(f"{path}: cases must map case names to mappings of campaign keys")
+    return {str(k): dict(v) for k, v in cases.items()}
+
+
+def _faults(section):
+    if not isinstance(section, dict):
+        raise CampaignError("faults must be a mapping")
+    unknown = set(section) - set(FAULT_KEYS)
+    if unknown:
+        raise CampaignError(f"unknown fault keys: {sorted(unknown)} (known: {list(FAULT_KEYS)})")
+    out = {}
+    for k, v in section.items():
+        lo_hi = v if isinstance(v, (list, tuple)) else [v, v]
+        lo, hi = FAULT_RANGES[k]
+        if len(lo_hi) != 2 or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+                                      for x in lo_hi) or not lo <= lo_hi[0] <= lo_hi[1] <= hi:
+            raise CampaignError(f"faults.{k}: expected a number or [low, high] within [{lo}, {hi}] (got {v!r})")
+        out[k] = [float(lo_hi[0]), float(lo_hi[1])]
+    return out
+
+
+def _fault_draws(cfg, seed, release_altitude_m):
+    """Scenario fields of the run's faults, from a generator of their own (the run's other draws
+    stay what they are without faults)."""
+    faults = cfg.get("faults") or {}
+    if not faults:
+        return {}
+    rng = np.random.default_rng([seed, 16])
+
+    def u(key):
+        lo, hi = faults[key]
+        return float(rng.uniform(lo, hi)) if hi > lo else lo
+
+    def altitude(key):   # where it starts: anywhere in the descent above the floor
+        return float(rng.uniform(min(MIN_FAULT_ALTITUDE_M[key], release_altitude_m), release_altitude_m))
+
+    out = {}
+    if "gnss_outage_s" in faults:
+        out.update(gnss_outage_s=u("gnss_outage_s"), gnss_outage_altitude_m=altitude("gnss_outage_s"))
+    if "brake_jam" in faults:
+        p, side, alt = u("brake_jam"), ("left", "right")[int(rng.integers(2))], altitude("brake_jam")
+        if rng.random() < p:
+            out.update(brake_jam=side, brake_jam_altitude_m=alt)
+    if "rigging_asymmetry" in faults:
+        out["rigging_asymmetry"] = u("rigging_asymmetry") * (1.0 if rng.random() < 0.5 else -1.0)
+    if "turn_rate_scale" in faults:
+        out["turn_rate_scale"] = u("turn_rate_scale")
+    if "nav_outlier_rate_hz" in faults:
+        out["nav_outlier_rate_hz"] = u("nav_outlier_rate_hz")
+    return out
 
 
 def scenario(cfg, seed, guidance):
@@ -110,16 +180,18 @@ def scenario(cfg, seed, guidance):
     dist = u("release_distance_m")
     b = u("forecast_bias_mps")
     bias_dir = rng.uniform(0.0, 2.0 * math.pi)
+    mass_factor = u("mass_factor")      # (the draws keep their order: run k's scenario never changes)
+    z0 = u("release_altitude_m")
     return Scenario(
-        seed=int(seed), guidance=guidance, vehicle=cfg["vehicle"], mass_factor=u("mass_factor"),
-        x_m=dist * math.cos(bearing), y_m=dist * math.sin(bearing), z_m=u("release_altitude_m"),
+        seed=int(seed), guidance=guidance, vehicle=cfg["vehicle"], mass_factor=mass_factor,
+        x_m=dist * math.cos(bearing), y_m=dist * math.sin(bearing), z_m=z0,
         heading_rad=math.radians(u("heading_deg")), wind_speed_mps=u("wind_speed_10m_mps"),
         wind_from_rad=wind_from, shear_exponent=u("shear_exponent"), veer_rad_per_km=u("veer_rad_per_km"),
         turbulence=cfg["turbulence"], nav_position_std_m=u("nav_position_std_m"),
         nav_velocity_std_mps=u("nav_velocity_std_mps"), nav_heading_std_rad=math.radians(u("nav_heading_std_deg")),
         nav_latency_s=u("nav_latency_s"), forecast_bias_mps=(b * math.cos(bias_dir), b * math.sin(bias_dir)),
         forecast_random_mps=u("forecast_random_mps"), replan=dict(cfg["replan"]), gains=dict(cfg["gains"]),
-        wind_estimator=dict(cfg["wind_estimator"]),
+        wind_estimator=dict(cfg["wind_estimator"]), **_fault_draws(cfg, seed, z0),
     )
 
 

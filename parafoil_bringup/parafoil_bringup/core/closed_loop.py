@@ -100,6 +100,7 @@ def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) 
     land = landing_state(sim)
     if not land.touched_down:
         flags.add("timeout")
+    flags.update(sim.fault_flags())
     pos, vel, head = land.position_m, land.velocity_mps, land.heading_rad
     hist = guidance.history
     return {

@@ -210,7 +210,8 @@ def run_steps(n, dt, s, brakes, command, wind_ned, wind_enu, gust, steady, turb,
     """Up to n truth steps. Arrays are updated in place:
     s (13) state; brakes (2); wind_ned, wind_enu, gust (3); turb = [w20, vertical, axis_rad, rho, dt_wind,
     ls_lf, ks_lf, ls_hf, ks_hf]; bands (2, 5); noise (2, 1024, 5) with idx (2) the next row of each
-    band; ints = [steps, wind_every]. steady: (3, M) altitude, east, north. act = [lag, rate_limit].
+    band; ints = [steps, wind_every]. steady: (3, M) altitude, east, north. act = [lag, rate_limit, da offset
+    (rigging asymmetry)].
     Returns (steps done, touchdown fraction or -1, stop reason: 0 done, 1 touchdown, 2 noise needed)."""
     for k in range(n):
         if ints[0] % ints[1] == 0 and turb[0] > 0.0 and (idx[0] >= noise.shape[1] or idx[1] >= noise.shape[1]):
@@ -221,7 +222,7 @@ def run_steps(n, dt, s, brakes, command, wind_ned, wind_enu, gust, steady, turb,
             d = (cmd - brakes[i]) * act[0]
             brakes[i] += min(max(d, -act[1]), act[1])
         bl, br = brakes[0], brakes[1]
-        da, ds = br - bl, 0.5 * (bl + br)
+        da, ds = br - bl + act[2], 0.5 * (bl + br)
         h = -s[2]
         if ints[0] % ints[1] == 0:
             w20 = turb[0]

@@ -12,6 +12,7 @@ from parafoil_common.core import WindProfile
 from parafoil_common.core.settings import described_fields, setting
 
 from .environment.wind import TurbulenceSettings, power_law_profile
+from .faults import Faults
 from .simulator import InitialState, NavNoise, SimConfig, Simulator, random_streams
 from .vehicle import load_vehicle
 
@@ -41,7 +42,25 @@ class FlightConditions:
                                    0.0, 2.0)
     forecast_bias_mps: tuple = (0.0, 0.0)   # wind known to the guidance = truth mean + bias + noise
     forecast_random_mps: float = setting(0.0, "random error of the known wind profile (m/s)", 0.0, 10.0)
+    # faults (core/faults.py), unknown to the guidance and control; off by default
+    gnss_outage_s: float = setting(0.0, "fault: GNSS outage, position and velocity unavailable for this long (s)",
+                                   0.0, 600.0)
+    gnss_outage_altitude_m: float = setting(0.0, "fault: the GNSS outage starts at this altitude on the way down (m)",
+                                            0.0, 1e4)
+    brake_jam: str = setting("none", "fault: this brake freezes where it is", choices=("none", "left", "right"))
+    brake_jam_altitude_m: float = setting(0.0, "fault: the brake jams at this altitude on the way down (m)", 0.0, 1e4)
+    rigging_asymmetry: float = setting(0.0, "fault: asymmetric brake offset the G&C do not know (normalized "
+                                            "deflection, + = right turn)", -0.5, 0.5)
+    turn_rate_scale: float = setting(1.0, "fault: scale of the plant's turn response (Clda, Cnda)", 0.2, 3.0)
+    nav_outlier_rate_hz: float = setting(0.0, "fault: navigation outliers (10-50 m, 10-40 deg) per second",
+                                         0.0, 10.0)
 
+    def faults(self) -> Faults:
+        return Faults(**{f: getattr(self, f) for f in FAULT_FIELDS})
+
+
+FAULT_FIELDS = ("gnss_outage_s", "gnss_outage_altitude_m", "brake_jam", "brake_jam_altitude_m", "rigging_asymmetry",
+                "turn_rate_scale", "nav_outlier_rate_hz")
 
 # FlightConditions field -> sim_node parameter name, where they differ (config/sim.yaml uses the parameters)
 PARAMETER_NAMES = {"x_m": "initial_x_m", "y_m": "initial_y_m", "z_m": "initial_z_m",
@@ -100,4 +119,4 @@ def build_sim(scn: FlightConditions, truth: WindProfile) -> Simulator:
         initial=InitialState(scn.x_m, scn.y_m, scn.z_m, scn.heading_rad),
         nav_noise=NavNoise(scn.nav_position_std_m, scn.nav_velocity_std_mps, scn.nav_heading_std_rad,
                            scn.nav_latency_s),
-        seed=scn.seed))
+        seed=scn.seed, faults=scn.faults()))

@@ -14,6 +14,7 @@ from parafoil_common.core import NavState, WindProfile, ros_time_s
 from .dynamics.sixdof import SixDofModel, euler_from_quat, quat_from_euler, rotation_matrix
 from .environment import atmosphere
 from .environment.wind import TurbulenceSettings, WindField
+from .faults import BRAKE_SIDES, OUTLIER_HEADING_RAD, OUTLIER_POSITION_M, Faults
 
 
 @dataclass
@@ -51,14 +52,16 @@ class SimConfig:
     wind_rate_hz: float = 20.0   # gust filters are discretized exactly: any step keeps their statistics
     seed: int = 0
     compiled: bool = True        # the numba inner loop (core/fast_plant.py); False: the pure-Python reference
+    faults: Faults = field(default_factory=Faults)
 
 
-RANDOM_STREAMS = ("turbulence", "navigation", "forecast", "link")
+RANDOM_STREAMS = ("turbulence", "navigation", "forecast", "link", "faults")
 
 
 def random_streams(seed):
     """The independent random generators of one drop, spawned from its seed (numpy SeedSequence):
-    turbulence, navigation noise, forecast error, message loss on the link (sim node). A stream added
+    turbulence, navigation noise, forecast error, message loss on the link (sim node), fault draws
+    (jam side and outliers). A stream added
     later leaves the others unchanged (child i of a SeedSequence depends on i alone)."""
     children = np.random.SeedSequence(seed).spawn(len(RANDOM_STREAMS))
     return {name: np.random.default_rng(c) for name, c in zip(RANDOM_STREAMS, children)}
@@ -75,8 +78,15 @@ class Simulator:
 
         self.cfg = config
         self.vehicle = config.vehicle or load_vehicle("snowflake")
+        self.faults = config.faults
+        if self.faults.turn_rate_scale != 1.0:     # the turn response off the identified one
+            import copy
+            self.vehicle = copy.deepcopy(self.vehicle)
+            for key in ("Clda", "Cnda"):
+                self.vehicle.aero[key] *= self.faults.turn_rate_scale
         self.model = SixDofModel(self.vehicle)
         streams = random_streams(config.seed)
+        self._fault_rng = streams["faults"]
         self.wind = WindField(config.wind_profile or WindProfile.calm(), config.turbulence, seed=streams["turbulence"])
         self.dt = 1.0 / config.truth_rate_hz
         self._wind_every = max(1, int(round(config.truth_rate_hz / config.wind_rate_hz)))
@@ -101,6 +111,11 @@ class Simulator:
         self._wind_ned = enu_to_ned(self._wind_now)
         self._steps = 0
         self._kernel = self._setup_kernel()
+        self.fault_events = {}       # fault name -> sim time it started (flags of the run)
+        self.outliers = 0
+        self._jam = None             # (side index, frozen position)
+        self._outage_t0 = None
+        self._t_nav = None
         return self.nav()
 
     # ------------------------------------------------------------------ truth
@@ -131,6 +146,7 @@ class Simulator:
         if not (math.isfinite(left) and math.isfinite(right)):
             left, right = self.command            # a NaN command is ignored (hold last)
         self.command = [float(left), float(right)]
+        self._apply_jam()
         n = max(1, int(round(duration_s / self.dt)))
         if self._kernel is not None:
             self._steps_compiled(n)
@@ -140,6 +156,17 @@ class Simulator:
                 break
             self._substep()
         return self.nav()
+
+    def _apply_jam(self):
+        """A jammed brake stays where it was when it jammed: its command is its position, so the
+        actuator's lag and rate limit leave it there."""
+        f = self.faults
+        if self._jam is None and f.brake_jam != "none" and -self.state[2] <= f.brake_jam_altitude_m:
+            side = BRAKE_SIDES.index(f.brake_jam)
+            self._jam = (side, self.brakes[side])
+            self.fault_events[f"brake_jam_{f.brake_jam}"] = self.t
+        if self._jam is not None:
+            self.command[self._jam[0]] = self._jam[1]
 
     # ------------------------------------------------------------ compiled path
     def _setup_kernel(self):
@@ -159,7 +186,7 @@ class Simulator:
                 "geo": np.array([m._S, m._b, m._c, m._rig, m._pd], dtype=float), "mg": float(m._mg),
                 "aero": bool(m.aero_enabled),
                 "act": np.array([1.0 - math.exp(-self.dt / vp.actuator_time_constant_s),
-                                 vp.actuator_rate_limit_per_s * self.dt])}
+                                 vp.actuator_rate_limit_per_s * self.dt, self.faults.rigging_asymmetry])}
 
     def _steps_compiled(self, n):
         k = self._kernel
@@ -204,7 +231,7 @@ class Simulator:
         h = -s[2]
         self._actuators(dt)
         bl, br = self.brakes
-        da, ds = br - bl, 0.5 * (bl + br)
+        da, ds = br - bl + self.faults.rigging_asymmetry, 0.5 * (bl + br)
         if self._steps % self._wind_every == 0:
             speed = math.sqrt(s[3] ** 2 + s[4] ** 2 + s[5] ** 2)  # ~airspeed scale for the gust filters
             self._wind_now = self.wind.step(dt * self._wind_every, h, speed)
@@ -228,6 +255,38 @@ class Simulator:
         self.state = new
         self.t += dt
 
+    def _nav_faults(self, pos, vel, hdg):
+        """GNSS outage (position and velocity unavailable: NaN, attitude and heading go on) and
+        outliers (one sample's position and heading jump), on the measurement."""
+        f = self.faults
+        if f.gnss_outage_s > 0.0:
+            if self._outage_t0 is None and -self.state[2] <= f.gnss_outage_altitude_m:
+                self._outage_t0 = self.t
+                self.fault_events["gnss_outage"] = self.t
+            if self._outage_t0 is not None and self.t < self._outage_t0 + f.gnss_outage_s:
+                pos, vel = np.full(3, np.nan), np.full(3, np.nan)
+        if f.nav_outlier_rate_hz > 0.0:
+            dt = 0.0 if self._t_nav is None else self.t - self._t_nav
+            rng = self._fault_rng
+            if rng.random() < 1.0 - math.exp(-f.nav_outlier_rate_hz * dt):
+                r, a = rng.uniform(*OUTLIER_POSITION_M), rng.uniform(-math.pi, math.pi)
+                pos = pos + np.array([r * math.cos(a), r * math.sin(a), 0.0])
+                hdg = hdg + rng.choice((-1.0, 1.0)) * rng.uniform(*OUTLIER_HEADING_RAD)
+                self.outliers += 1
+                self.fault_events.setdefault("nav_outliers", self.t)
+        self._t_nav = self.t
+        return pos, vel, hdg
+
+    def fault_flags(self):
+        """The faults this run met (campaign flags), e.g. ['brake_jam_left', 'gnss_outage', 'nav_outliers:7']."""
+        flags = [k if k != "nav_outliers" else f"nav_outliers:{self.outliers}" for k in self.fault_events]
+        f = self.faults
+        if f.rigging_asymmetry != 0.0:
+            flags.append(f"rigging_asymmetry:{f.rigging_asymmetry:+.3f}")
+        if f.turn_rate_scale != 1.0:
+            flags.append(f"turn_rate_scale:{f.turn_rate_scale:.3f}")
+        return sorted(flags)
+
     def truth_track(self):
         qw, qx, qy, qz = self.state[6:10]
         return math.pi / 2 - math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
@@ -245,6 +304,7 @@ class Simulator:
             vel += self.rng.normal(0.0, nz.velocity_std_mps, 3)
         if nz.heading_std_rad > 0:
             hdg += self.rng.normal(0.0, nz.heading_std_rad)
+        pos, vel, hdg = self._nav_faults(pos, vel, hdg)
         # stamped on the ns grid of ROS time (what a subscriber of the sim node receives)
         sample = NavState(ros_time_s(self.t), pos, vel, hdg, tr["yaw_rate_rps"], tr["roll_rad"], tr["pitch_rad"])
         if nz.latency_s <= 0:
