@@ -186,13 +186,19 @@ class ControlNode(Node):
             else:
                 self.get_logger().warning(text)
             self.mode = mode
-        if t - self.last_diag_t >= 1.0 or mode != "track":
+        nav = self.ctrl.nav_filter
+        if nav.mode != getattr(self, "_nav_mode", "init") and nav.mode in ("dead_reckoning", "gnss"):
+            (self.get_logger().warning if nav.mode == "dead_reckoning" else self.get_logger().info)(
+                f"control: navigation {nav.mode.replace('_', ' ')} at t={t:.1f} s")
+        self._nav_mode = nav.mode
+        if t - self.last_diag_t >= 1.0 or mode != "track" or nav.mode != "gnss":
             self.last_diag_t = t
             self.pub_diag.publish(diagnostic_array(
-                t, "parafoil/control", 0 if mode == "track" else 1, mode,
+                t, "parafoil/control", 0 if mode == "track" and nav.mode == "gnss" else 1, mode,
                 {"left": left, "right": right, "turn_rate_cmd_rps": cmd.turn_rate_cmd_rps,
-                 "turn_gain_identified": self.ctrl.map.k, "cmd_mode": cmd.mode,
-                 "rejected_stamps": self.stamps.rejected}))
+                 "turn_gain_identified": self.ctrl.map.k, "turn_bias_identified_rps": self.ctrl.map.b,
+                 "cmd_mode": cmd.mode, "rejected_stamps": self.stamps.rejected, "nav_mode": nav.mode,
+                 "nav_outliers": nav.outliers, "nav_dead_reckoned": nav.dead_reckoned}))
 
 
 def main(args=None):

@@ -216,6 +216,8 @@ class GuidanceNode(Node):
                           status=plan.status, reachable_miss_lower_bound_m=plan.reachable_miss_lower_bound_m,
                           starts=plan.starts, keep_out_zones=len(self.guidance.keep_out),
                           keep_out_intrusion_m=plan.keep_out_intrusion_m)
+        nav = self.guidance.nav_filter
+        values.update(nav_mode=nav.mode, nav_outliers=nav.outliers)
         if self.guidance.last_error:
             values["last_error"] = self.guidance.last_error
             self.guidance.last_error = ""

@@ -40,10 +40,14 @@ def test_em_in_calm_air_lands_on_the_shared_fallback_heading():
     assert psi_f == 0.0 and abs(wrap_pi(heading - psi_f)) < math.radians(30)
 
 
-def test_em_ignores_a_non_finite_sample():
+def test_em_ignores_a_non_finite_sample_and_dead_reckons_after_a_fix():
     em = make_guidance("em")
     wind = WindProfile.constant(1.0, 0.0)
-    good = em.step(NavState(0.0, np.array([-200.0, 0.0, 300.0]), np.array([7.0, 0.0, -3.0]), 0.0, 0.0), wind)
+    bad = NavState(0.1, np.full(3, np.nan), np.full(3, np.inf), float("nan"), 0.0)
+    assert em.step(bad, wind) is None and em.output is None and em.last_error    # no fix yet: nothing to go on
+    good = em.step(NavState(0.2, np.array([-200.0, 0.0, 300.0]), np.array([7.0, 0.0, -3.0]), 0.0, 0.0), wind)
     phase = em.phase
-    assert em.step(NavState(0.1, np.full(3, np.nan), np.full(3, np.inf), float("nan"), 0.0), wind) is None
-    assert em.output is good and em.phase == phase and em.last_error
+    bad.t = 0.3
+    out = em.step(bad, wind)                     # after a fix: the command comes from dead reckoning
+    assert em.nav_filter.mode == "dead_reckoning" and out is not good and em.phase == phase
+    assert math.isfinite(out.heading_rad) and out.heading_rad == pytest.approx(good.heading_rad, abs=0.05)

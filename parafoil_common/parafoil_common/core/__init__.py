@@ -1,12 +1,13 @@
 """ROS-free shared core: importable without rclpy."""
 from .angles import wrap_pi
 from .landing import landing_errors, landing_heading_rad
-from .navigation import NavState, StampGate
+from .navigation import NavFilter, NavState, StampGate
 from .reference import HeadingCommand, ReferenceSample, ReferenceTrajectory
 from .timebase import TIME_TOLERANCE_S, ns_to_s, ros_time_s, to_ns
 from .wind_profile import WindProfile
 
 __all__ = [
-    "HeadingCommand", "NavState", "ReferenceSample", "ReferenceTrajectory", "StampGate", "TIME_TOLERANCE_S",
-    "WindProfile", "landing_errors", "landing_heading_rad", "ns_to_s", "ros_time_s", "to_ns", "wrap_pi",
+    "HeadingCommand", "NavFilter", "NavState", "ReferenceSample", "ReferenceTrajectory", "StampGate",
+    "TIME_TOLERANCE_S", "WindProfile", "landing_errors", "landing_heading_rad", "ns_to_s", "ros_time_s", "to_ns",
+    "wrap_pi",
 ]

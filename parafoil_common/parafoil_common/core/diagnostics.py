@@ -21,11 +21,12 @@ SCHEMAS = {
         "iteration_times_ms": FLOAT_LIST, "cost": float, "terminal_miss_m": float,
         "terminal_heading_error_rad": float, "converged": bool, "status": str, "last_error": str,
         "reachable_miss_lower_bound_m": float, "starts": int, "keep_out_zones": int, "keep_out_intrusion_m": float,
-        "output": str, "phase": str, "heading_cmd_rad": float,
+        "output": str, "phase": str, "heading_cmd_rad": float, "nav_mode": str, "nav_outliers": int,
     },
     "parafoil/control": {
         "left": float, "right": float, "turn_rate_cmd_rps": float, "turn_gain_identified": float, "cmd_mode": str,
-        "rejected_stamps": int,
+        "rejected_stamps": int, "nav_mode": str, "nav_outliers": int, "nav_dead_reckoned": int,
+        "turn_bias_identified_rps": float,
     },
     "parafoil/touchdown": {
         "t_s": float, "x_m": float, "y_m": float, "miss_m": float, "heading_error_deg": float,

@@ -12,7 +12,7 @@ deflection (TurnRateMap). Until a planned turn excites it, k keeps its prior (a 
 import math
 from dataclasses import dataclass
 
-from parafoil_common.core import HeadingCommand, NavState, wrap_pi
+from parafoil_common.core import HeadingCommand, NavFilter, NavState, wrap_pi
 from parafoil_common.core.settings import setting
 
 
@@ -127,6 +127,7 @@ class TrackingController:
     def __init__(self, gains: ControllerGains | None = None, turn_map: TurnRateMap | None = None):
         self.g = gains or ControllerGains()
         self.map = turn_map or TurnRateMap()
+        self.nav_filter = NavFilter()     # dead reckoning through GNSS outages, outlier gate
         self.i_along = 0.0
         self.last = BrakeCommand(0.0, 0.0, 0.0, 0.0, 0.0, "init")
         self._t_prev = None
@@ -141,7 +142,9 @@ class TrackingController:
 
     def follow(self, nav: NavState, output, target_xy=(0.0, 0.0)):
         """Brake command for a guidance output: a reference trajectory is tracked, a HeadingCommand
-        is held, None (no usable guidance) homes on the target."""
+        is held, None (no usable guidance) homes on the target. The sample goes through the
+        navigation filter first: through a GNSS outage the controller flies on dead reckoning."""
+        nav = self.nav_filter.update(nav)
         x, y, z = nav.position_m
         if isinstance(output, HeadingCommand):
             return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, output.heading_rad,

@@ -14,7 +14,7 @@ controller and plant.
 import math
 from dataclasses import dataclass
 
-from parafoil_common.core import HeadingCommand, NavState, landing_heading_rad, wrap_pi
+from parafoil_common.core import HeadingCommand, NavFilter, NavState, landing_heading_rad, wrap_pi
 from parafoil_common.core.landing import into_wind_rad
 from parafoil_common.core.settings import setting
 
@@ -37,6 +37,7 @@ class EnergyManagementGuidance:
         self.output: HeadingCommand | None = None
         self.history = []       # EM makes no plans: kept empty for the shared result schema
         self.last_error = ""
+        self.nav_filter = NavFilter()
 
     @property
     def target(self):
@@ -51,7 +52,9 @@ class EnergyManagementGuidance:
 
     def step(self, nav: NavState, wind) -> HeadingCommand | None:
         """One navigation sample -> the heading command (also kept as ``output``); a non-finite
-        sample is ignored (returns None, the last command stands)."""
+        sample is ignored (returns None, the last command stands). Through a GNSS outage the
+        command is made from dead reckoning (NavFilter)."""
+        nav = self.nav_filter.update(nav)
         if not nav.is_finite():
             self.last_error = "non-finite navigation sample ignored"
             return None

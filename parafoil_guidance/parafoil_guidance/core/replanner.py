@@ -5,7 +5,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from parafoil_common.core import NavState, landing_heading_rad
+from parafoil_common.core import NavFilter, NavState, landing_heading_rad
 from parafoil_common.core.settings import setting
 from parafoil_common.core.timebase import TIME_TOLERANCE_S
 
@@ -84,6 +84,7 @@ class Replanner:
         self.history: list[PlanRecord] = []
         self.last_error = ""
         self.keep_out: tuple = ()          # KeepOutZone, ...: every plan keeps out of them
+        self.nav_filter = NavFilter()      # GNSS outages and outliers: no plan from a sample that is not a fix
 
     def set_keep_out(self, zones):
         """New keep-out zones (a tuple of KeepOutZone): replan at the next sample."""
@@ -106,8 +107,16 @@ class Replanner:
         self.t_last = -math.inf
 
     def step(self, nav: NavState, wind) -> Plan | None:
-        """Feed one navigation sample (the interface shared with the EM guidance)."""
-        return self.update(nav.t, nav.position_m, nav.velocity_mps, nav.heading_rad, wind)
+        """Feed one navigation sample (the interface shared with the EM guidance). Through a GNSS
+        outage, and on an outlier, there is no replanning (the controller flies the last plan on
+        dead reckoning); the first fix after an outage replans at once."""
+        self.nav_filter.update(nav)
+        mode = self.nav_filter.mode
+        if mode in ("dead_reckoning", "outlier_rejected"):
+            self.last_error = f"no replanning: {mode.replace('_', ' ')}"
+            return None
+        return self.update(nav.t, nav.position_m, nav.velocity_mps, nav.heading_rad, wind,
+                           force=self.nav_filter.fix_returned)
 
     def _filter(self, t, airspeed, sink):
         if self.t_filter is None:
