@@ -7,7 +7,8 @@ Prints per-route timings and ends with one JSON line. Routes, all on the same ca
   warm     : replan 2 s later along the cold plan, warm-started from it
   naive    : CVXPY problem rebuilt every SCP iteration (same formulation), Clarabel
   keep_out : the same cases with one zone centred on the free plan's path (radius 15 % of the
-             start distance): time, and how many plans stay out and still reach the target
+             start distance, at most half the centre's distance to the start and to the target):
+             time, and how many plans stay out and still reach the target
   fresh    : the `plan` command's cold solve, the first plan in a fresh process (solver set-up
              included), on the first --fresh-cases cases
 The naive route is timed on a subset (it is ~20x slower) with the same cases and iteration
@@ -18,6 +19,7 @@ Usage: python parafoil_guidance/benchmarks/bench_scp.py [--cases 120] [--nodes N
 """
 import argparse
 import json
+import math
 import os
 import sys
 import time
@@ -98,8 +100,10 @@ def keep_out_case(problem, free_plan):
 
     from parafoil_guidance.core.problem import KeepOutZone
     k = len(free_plan.t) // 2
-    r = max(30.0, 0.15 * float(np.hypot(problem.x_m - problem.target_x_m, problem.y_m - problem.target_y_m)))
-    return dataclasses.replace(problem, keep_out=(KeepOutZone(float(free_plan.x[k]), float(free_plan.y[k]), r),))
+    c = np.array([free_plan.x[k], free_plan.y[k]])
+    clear = min(np.hypot(*(c - [problem.x_m, problem.y_m])), np.hypot(*(c - [problem.target_x_m, problem.target_y_m])))
+    r = min(0.15 * float(np.hypot(problem.x_m - problem.target_x_m, problem.y_m - problem.target_y_m)), 0.5 * clear)
+    return dataclasses.replace(problem, keep_out=(KeepOutZone(float(c[0]), float(c[1]), max(r, 1.0)),))
 
 
 def main():
@@ -141,12 +145,18 @@ def main():
     for p, k in zip(problems[:nsub], iters[:nsub]):
         naive_t.append(naive_solve(p, k))
         fast_t.append(g.solve(p).solve_time_s)
-    ko_t, ko_ok, ko_reach = [], 0, 0
+    from parafoil_guidance.core.initial_guess import excess_path_m
+    ko_t, ko_ok, ko_affordable, ko_reach = [], 0, 0, 0
     for p, free in list(zip(problems, plans))[:args.keep_out_cases]:
-        plan = g.solve(keep_out_case(p, free))
+        q = keep_out_case(p, free)
+        plan = g.solve(q)
         ko_t.append(plan.solve_time_s)
         ko_ok += plan.keep_out_intrusion_m == 0.0
-        ko_reach += plan.keep_out_intrusion_m == 0.0 and (plan.terminal_miss_m <= 1.0 or free.terminal_miss_m > 1.0)
+        # going round a zone centred on the path costs about (pi - 2) R of path: affordable when
+        # the height to burn exceeds it (and the free plan reached the target)
+        if free.terminal_miss_m <= 1.0 and excess_path_m(_Discretization(p)) > (math.pi - 2.0) * q.keep_out[0].radius_m:
+            ko_affordable += 1
+            ko_reach += plan.keep_out_intrusion_m == 0.0 and plan.terminal_miss_m <= 1.0
     fresh = [fresh_process_solve_ms(p) for p in problems[:args.fresh_cases]]
     ms = lambda a, q=50: float(np.percentile(np.asarray(a) * 1e3, q)) if len(a) else float("nan")  # noqa: E731
     res = {
@@ -158,7 +168,7 @@ def main():
         "naive_cases": nsub, "naive_ms_median": ms(naive_t), "fast_ms_median_same_cases": ms(fast_t),
         "naive_over_fast_ratio": float(np.median(np.asarray(naive_t) / np.asarray(fast_t))) if nsub else float("nan"),
         "keep_out_cases": len(ko_t), "keep_out_ms_median": ms(ko_t), "keep_out_stays_out": ko_ok,
-        "keep_out_stays_out_and_reaches": ko_reach,
+        "keep_out_detour_affordable": ko_affordable, "keep_out_affordable_stays_out_and_reaches": ko_reach,
         "fresh_process_cases": len(fresh), "fresh_process_cold_ms_median": float(np.median(fresh)) if fresh else None,
     }
     print(f"nodes {nodes}; best of {args.repeat} repeats")
@@ -169,8 +179,8 @@ def main():
           f"median {res['warm_iterations_median']}")
     print(f"iterations: median {res['iterations_median']}, max {res['iterations_max']}")
     print(f"naive (CVXPY rebuilt each iteration) / fast: {res['naive_over_fast_ratio']:.1f}x on {nsub} cases")
-    print(f"keep-out: {ko_ok}/{len(ko_t)} plans stay out ({ko_reach} of them on the target whenever the free plan "
-          f"was), median {res['keep_out_ms_median']:.1f} ms")
+    print(f"keep-out: {ko_ok}/{len(ko_t)} plans stay out; where the detour is affordable, {ko_reach}/{ko_affordable} "
+          f"stay out and reach the target; median {res['keep_out_ms_median']:.1f} ms")
     print(f"plan command, fresh process: cold solve median {res['fresh_process_cold_ms_median']:.1f} ms "
           f"(target <= 15 ms)")
     print(json.dumps(res))
