@@ -287,13 +287,13 @@ def _settings(fast):
     s.presolve_enable = False            # required for in-place data updates
     s.input_sparse_dropzeros = False
     if fast:
-        # The SCP stops at a 1e-3 relative cost change: 1e-5 interior-point tolerances are ample.
-        # Against 1e-6 on the 120 bench cases: the same plan costs (sum equal to 6 digits), 117
-        # instead of 112 plans converged, one interior-point iteration less per subproblem (10.7
-        # instead of 11.7) and 8 % less Clarabel time (interleaved runs on captured subproblems).
+        # The SCP stops at a 1e-3 relative cost change: 1e-6 interior-point tolerances suffice.
+        # 1e-5 saves one interior-point iteration of ~12 (8 % of the solver time) but its noisier
+        # subproblem optima stop the SCP early: on the 20 IPOPT optimality cases the converged
+        # plans' cost ratio went from a p90 within 2 % to 1.045 (benchmarks/optimality.py).
         s.equilibrate_enable = False
         s.iterative_refinement_enable = False
-        s.tol_gap_abs = s.tol_gap_rel = s.tol_feas = 1e-5
+        s.tol_gap_abs = s.tol_gap_rel = s.tol_feas = 1e-6
         s.tol_ktratio = 1e-5
     return s
 
