@@ -121,6 +121,55 @@ class TurnRateMap:
         self.k, self.b = th
 
 
+class JamDetector:
+    """A brake that does not move while commanded elsewhere is jammed (issue 16): a working
+    actuator, however slow its lag or rate limit, moves towards its command within one control
+    period; a jammed line or a stalled winch does not move at all. Needs the actuators' position
+    feedback (a winch encoder; the sim's brake state)."""
+
+    MISMATCH = 0.05       # normalized deflection between command and position
+    STILL_S = 0.5         # no motion at all for this long (five control periods at 10 Hz)
+    MOTION = 1e-4         # less than this change is "not moving"
+
+    def __init__(self):
+        self.jammed = [None, None]        # per side (left, right): the frozen position, once detected
+        self._still = [0.0, 0.0]
+        self._prev = None                 # (t, actual left, actual right)
+
+    def update(self, t, commanded, actual):
+        """commanded: the last command sent (left, right); actual: the positions now. Returns the
+        side index that became jammed on this sample, else None."""
+        if not finite(t, *commanded, *actual):
+            return None
+        new = None
+        if self._prev is not None:
+            dt = t - self._prev[0]
+            for i in range(2):
+                if self.jammed[i] is not None:
+                    continue
+                still = abs(actual[i] - self._prev[1 + i]) < self.MOTION
+                if still and abs(commanded[i] - actual[i]) > self.MISMATCH and dt > 0.0:
+                    self._still[i] += dt
+                else:
+                    self._still[i] = 0.0
+                if self._still[i] >= self.STILL_S - 1e-9:
+                    self.jammed[i] = float(actual[i])
+                    new = i
+        self._prev = (t, float(actual[0]), float(actual[1]))
+        return new
+
+    @property
+    def any(self):
+        return self.jammed[0] is not None or self.jammed[1] is not None
+
+    def asym_range(self):
+        """(da_min, da_max) left with the jammed brake(s) where they are (da = right - left)."""
+        jl, jr = self.jammed
+        lo_l, hi_l = (jl, jl) if jl is not None else (0.0, 1.0)
+        lo_r, hi_r = (jr, jr) if jr is not None else (0.0, 1.0)
+        return lo_r - hi_l, hi_r - lo_l
+
+
 class TrackingController:
     """Lateral + longitudinal tracking of a time-indexed reference, with flare and fallbacks."""
 
@@ -128,23 +177,49 @@ class TrackingController:
         self.g = gains or ControllerGains()
         self.map = turn_map or TurnRateMap()
         self.nav_filter = NavFilter()     # dead reckoning through GNSS outages, outlier gate
+        self.jam = JamDetector()
+        self.jam_new = None               # the side that jammed on the last sample (None: no news)
         self.i_along = 0.0
         self.last = BrakeCommand(0.0, 0.0, 0.0, 0.0, 0.0, "init")
         self._t_prev = None
+
+    def turn_authority(self):
+        """(min, max) turn rate (rad/s, + left) the brakes can still give, by the identified map:
+        the full range without a jam; after one, what the free brake reaches."""
+        lo, hi = self.jam.asym_range()
+        rates = (-self.map.k * lo + self.map.b, -self.map.k * hi + self.map.b)
+        return min(rates), max(rates)
 
     def _finish(self, t, sym, turn_rate_cmd, mode):
         g = self.g
         turn_rate_cmd = min(max(turn_rate_cmd, -g.max_turn_rate_rps), g.max_turn_rate_rps)
         asym = min(max(self.map.brake_for(turn_rate_cmd), -1.0), 1.0)
-        left, right = mix_brakes(sym, asym)
+        if self.jam.any:
+            left, right = self._mix_jammed(sym, asym)
+        else:
+            left, right = mix_brakes(sym, asym)
         self.last = BrakeCommand(left, right, right - left, 0.5 * (left + right), turn_rate_cmd, mode)
         return self.last
 
-    def follow(self, nav: NavState, output, target_xy=(0.0, 0.0)):
+    def _mix_jammed(self, sym, asym):
+        """One brake frozen at p: the other one gives the asymmetric deflection (lateral priority:
+        the symmetric brake is whatever that leaves)."""
+        jl, jr = self.jam.jammed
+        if jl is not None and jr is not None:
+            return jl, jr
+        if jl is not None:
+            return jl, min(max(jl + asym, 0.0), 1.0)
+        return min(max(jr - asym, 0.0), 1.0), jr
+
+    def follow(self, nav: NavState, output, target_xy=(0.0, 0.0), brakes=None):
         """Brake command for a guidance output: a reference trajectory is tracked, a HeadingCommand
         is held, None (no usable guidance) homes on the target. The sample goes through the
-        navigation filter first: through a GNSS outage the controller flies on dead reckoning."""
+        navigation filter first: through a GNSS outage the controller flies on dead reckoning.
+        brakes: the actuators' positions (left, right), when they are measured: a brake that
+        stops following its command is detected as jammed and the other one steers alone."""
         nav = self.nav_filter.update(nav)
+        if brakes is not None:          # actuator position feedback: jam detection
+            self.jam_new = self.jam.update(nav.t, (self.last.left, self.last.right), brakes)
         x, y, z = nav.position_m
         if isinstance(output, HeadingCommand):
             return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, output.heading_rad,

@@ -37,14 +37,14 @@ def excess_path_m(disc):
 
 
 def guess_headings(disc, psi0, psi_f, pattern, sign):
-    """Node headings of one family (unwrapped, turn-rate feasible: each step turns at most
-    0.999 max_dpsi). psi_f: landing heading or None."""
+    """Node headings of one family (unwrapped, turn-rate feasible: each step's change within
+    0.999 [lo_dpsi, hi_dpsi]). psi_f: landing heading or None."""
     two_pi, pi = 2.0 * math.pi, math.pi
     rx, ry = air_displacement_required(disc).tolist()
     step = disc.vq_w.sum(axis=1)
     remaining = np.cumsum(step[::-1])[::-1].tolist()      # path from node k to the end
     step = step.tolist()
-    lim = (0.999 * disc.max_dpsi).tolist()
+    his, los = (0.999 * disc.hi_dpsi).tolist(), (0.999 * disc.lo_dpsi).tolist()
     rate = float(disc.max_dpsi[0] / disc.dt[0])
     radius = float(disc.v[0]) / rate                       # turn radius at the full rate
     leg = FINAL_LEG_TURN_RADII * radius if psi_f is not None else 0.0
@@ -67,15 +67,15 @@ def guess_headings(disc, psi0, psi_f, pattern, sign):
         need = dist + (0.0 if captured else leg) + radius * (abs(turn) - math.sin(abs(turn)))
         if burning and remaining[k] - need > 0.0 and not captured:
             if pattern == "loop":
-                d = sign * lim[k]
+                d = his[k] if sign > 0 else los[k]
             else:
                 want = (bearing + side * S_TURN_OFFSET_RAD - psi + pi) % two_pi - pi
-                if abs(want) < lim[k]:
+                if los[k] < want < his[k]:
                     side = -side            # reached this side's heading: weave back
-                d = max(-lim[k], min(lim[k], want))
+                d = max(los[k], min(his[k], want))
         else:
             burning = False                 # once homing, stay homing
-            d = max(-lim[k], min(lim[k], turn))
+            d = max(los[k], min(his[k], turn))
         mid = psi + 0.5 * d
         half = 0.5 * d
         chord = step[k] * (math.sin(half) / half if abs(half) > 1e-9 else 1.0)

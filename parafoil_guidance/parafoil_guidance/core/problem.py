@@ -135,6 +135,9 @@ class GuidanceProblem:
     # turn rate being flown now (rad/s): with weights.turn_accel > 0 the plan starts from it
     turn_rate_rps: float | None = None
     keep_out: tuple = ()             # KeepOutZone, ...: the flown path stays out (beyond the paper)
+    # lower bound of the turn rate (rad/s, + left); None: -max_turn_rate_rps. After a brake jam
+    # the turn authority left can be one-sided (issue 16): plan within [min, max]
+    min_turn_rate_rps: float | None = None
 
     def __post_init__(self):
         def finite(name, value):
@@ -183,6 +186,11 @@ class GuidanceProblem:
         if self.z_m <= self.final_altitude_m:
             raise ProblemError(f"initial altitude {self.z_m} m must be above final altitude "
                                f"{self.final_altitude_m} m")
+        if self.min_turn_rate_rps is not None:
+            finite("min_turn_rate_rps", self.min_turn_rate_rps)
+            if not -MAX_TURN_RATE_RPS <= self.min_turn_rate_rps < self.max_turn_rate_rps:
+                raise ProblemError(f"min_turn_rate_rps must be in [-{MAX_TURN_RATE_RPS}, max_turn_rate_rps) (got "
+                                   f"{self.min_turn_rate_rps})")
         if not isinstance(self.keep_out, tuple) or not all(isinstance(z, KeepOutZone) for z in self.keep_out):
             raise ProblemError("keep_out must be a tuple of KeepOutZone")
         if len(self.keep_out) > MAX_KEEP_OUT_ZONES:
@@ -195,6 +203,12 @@ class GuidanceProblem:
             finite("eps_u_mps", self.eps_u_mps)
             if self.eps_u_mps <= 0:
                 raise ProblemError("eps_u must be positive")
+
+    @property
+    def turn_rate_bounds_rps(self):
+        """(lower, upper) turn rate, rad/s, + left."""
+        lo = -self.max_turn_rate_rps if self.min_turn_rate_rps is None else self.min_turn_rate_rps
+        return lo, self.max_turn_rate_rps
 
     @property
     def trust_region_mps(self):

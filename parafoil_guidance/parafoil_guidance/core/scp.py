@@ -132,7 +132,13 @@ class _Discretization:
         # heading change allowed per step: psidot_max, and the final-approach rate over the part of
         # the step inside the last final_approach_s
         inside = np.clip(self.t[1:] - max(self.t[-1] - p.final_approach_s, self.t[0]), 0.0, self.dt)
-        self.max_dpsi = p.max_turn_rate_rps * (self.dt - inside) + p.final_approach_turn_rate_rps * inside
+        lo, hi = p.turn_rate_bounds_rps
+        fa = p.final_approach_turn_rate_rps
+        hi_fa, lo_fa = min(hi, max(fa, lo)), max(lo, min(-fa, hi))     # (fa, -fa) for the symmetric bounds
+        self.hi_dpsi = hi * (self.dt - inside) + hi_fa * inside        # heading change allowed per step, left
+        self.lo_dpsi = lo * (self.dt - inside) + lo_fa * inside        # ... and its lower bound (< 0: right)
+        self.max_dpsi = np.maximum(self.hi_dpsi, -self.lo_dpsi)        # the symmetric envelope (chord cone)
+        self.one_sided = p.min_turn_rate_rps is not None
 
     def air_displacement(self, psi):
         """Displacement through the air of each step flying at v(z(t)), heading linear in t."""
@@ -167,7 +173,7 @@ class _Discretization:
 class _ConicStructure:
     """Sparsity pattern and cones for N nodes; values are filled per plan / iteration."""
 
-    def __init__(self, nodes, band=1, zones=0):
+    def __init__(self, nodes, band=1, zones=0, one_sided=False):
         M = nodes - 1
         self.band = band   # P couples u_k with u_k+1 (turn rate), and u_k+2 with a turn-acceleration term
         self.M = M
@@ -229,7 +235,19 @@ class _ConicStructure:
                     add(r, iu[i - 1] + 1, ("ko", z, k, i, 1))
                 add(r, self.i_ko[z], ("c", -1.0))
             add(self.r_ko + zones * M + z, self.i_ko[z], ("c", -1.0))
-        self.m = self.r_ko + zones * (M + 1)
+        # one-sided turn bounds (nonnegative rows, last): the signed turn of step k, the cross
+        # product u_k x u_k+1 linearized at ubar, between v_k v_k+1 sin(lo_dpsi_k) and sin(hi_dpsi_k)
+        self.one_sided = one_sided
+        self.r_turn = self.r_ko + zones * (M + 1)
+        if one_sided:
+            for k in range(M):               # step k: u_k (fixed for k = 0) -> u_k+1
+                for side, r in ((1.0, self.r_turn + 2 * k), (-1.0, self.r_turn + 2 * k + 1)):
+                    if k >= 1:
+                        add(r, iu[k - 1], ("ta", k, 0, side))
+                        add(r, iu[k - 1] + 1, ("ta", k, 1, side))
+                    add(r, iu[k], ("tb", k, 0, side))
+                    add(r, iu[k] + 1, ("tb", k, 1, side))
+        self.m = self.r_turn + (2 * M if one_sided else 0)
         rows, cols = np.array(rows), np.array(cols)
         # CSC ordering permutation of the COO entries
         ids = np.arange(1, len(rows) + 1, dtype=float)
@@ -247,11 +265,18 @@ class _ConicStructure:
         self.pos_lbx, self.pos_lby = csc_pos[self.idx_lbx], csc_pos[self.idx_lby]   # change per iteration
         self.tr_rows = self.r_tr + 3 * np.arange(M)
         self.cones = [clarabel.NonnegativeConeT(M + 2)] + [clarabel.SecondOrderConeT(3)] * (2 + 3 * M)
+        if one_sided:
+            turn = [(i, t) for i, t in enumerate(tags) if t[0] in ("ta", "tb")]
+            self.pos_turn = csc_pos[np.array([i for i, _ in turn])]
+            self.turn_is_a = np.array([t[0] == "ta" for _, t in turn])
+            self.turn_k, self.turn_d, self.turn_side = (np.array([t[j] for _, t in turn]) for j in (1, 2, 3))
         if zones:
             self.cones.append(clarabel.NonnegativeConeT(zones * (M + 1)))
             ko = [(i, t) for i, t in enumerate(tags) if t[0] == "ko"]
             self.pos_ko = csc_pos[np.array([i for i, _ in ko])]
             self.ko_z, self.ko_k, self.ko_i, self.ko_d = (np.array([t[j] for _, t in ko]) for j in (1, 2, 3, 4))
+        if one_sided:
+            self.cones.append(clarabel.NonnegativeConeT(2 * M))
         # P: tridiagonal blocks over u (upper triangle)
         prow, pcol = [], []
         for k in range(M):
@@ -308,13 +333,15 @@ class ScpGuidance:
         self._held = {}          # per solver: the A and b data it holds (for partial updates)
         self._P_current = None   # the solver that holds the current plan's P (P is constant within a plan)
 
-    def _structure(self, nodes, band=1, zones=0):
-        if (nodes, band, zones) not in self._structs:
-            self._structs[(nodes, band, zones)] = _ConicStructure(nodes, band, zones)
-        return self._structs[(nodes, band, zones)]
+    def _structure(self, nodes, band=1, zones=0, one_sided=False):
+        key = (nodes, band, zones, one_sided)
+        if key not in self._structs:
+            self._structs[key] = _ConicStructure(*key)
+        return self._structs[key]
 
     def _problem_structure(self, problem):
-        return self._structure(problem.nodes, 2 if problem.weights.turn_accel > 0 else 1, len(problem.keep_out))
+        return self._structure(problem.nodes, 2 if problem.weights.turn_accel > 0 else 1, len(problem.keep_out),
+                               problem.min_turn_rate_rps is not None)
 
     # ------------------------------------------------------------------ data
     def _plan_data(self, problem, disc, cs):
@@ -373,6 +400,27 @@ class ScpGuidance:
         vals = -nvec[cs.ko_z, cs.ko_k - 1, cs.ko_d] * ko["B"]
         base = disc.x0 + np.cumsum(disc.W + defect, axis=0) + beta0 * u0        # p_k without sum B u, k = 1..M
         b = np.einsum("zkd,zkd->zk", nvec, base[None, :, :] - ko["centre"][:, None, :]) - ko["node_radius"]
+        return vals, b
+
+    @staticmethod
+    def _turn_rows(cs, disc, ubar):
+        """A values and b of the one-sided turn rows at ubar: cross(a, b) ~ g_a . a + g_b . b - cbar
+        with g_a = (b_y, -b_x), g_b = (-a_y, a_x), bounded by v_k v_k+1 sin(dpsi bounds)."""
+        a, bb = ubar[:-1], ubar[1:]
+        ga = np.stack([bb[:, 1], -bb[:, 0]], axis=1)
+        gb = np.stack([-a[:, 1], a[:, 0]], axis=1)
+        cbar = a[:, 0] * bb[:, 1] - a[:, 1] * bb[:, 0]
+        vv = disc.v[:-1] * disc.v[1:]
+        hi = vv * np.sin(np.clip(disc.hi_dpsi, -np.pi / 2, np.pi / 2))
+        lo = vv * np.sin(np.clip(disc.lo_dpsi, -np.pi / 2, np.pi / 2))
+        k, dd, side = cs.turn_k, cs.turn_d, cs.turn_side
+        vals = side * np.where(cs.turn_is_a, ga[k, dd], gb[k, dd])
+        fixed = ga[0] @ ubar[0]                    # u_0's term of step 0, moved to b
+        b = np.empty(2 * cs.M)
+        b[0::2] = hi + cbar
+        b[1::2] = -lo - cbar
+        b[0] -= fixed
+        b[1] += fixed
         return vals, b
 
     @staticmethod
@@ -471,20 +519,26 @@ class ScpGuidance:
         return cost, pos, miss
 
     @staticmethod
-    def _rate_limited(psi_guess, psi0, max_dpsi, wrap=True):
-        """Headings through the turn-rate limiter (sequential: pure floats, 10x numpy's per-element cost).
+    def _rate_limited(psi_guess, psi0, hi_dpsi, wrap=True, lo_dpsi=None):
+        """Headings through the turn-rate limiter (sequential: pure floats, 10x numpy's per-element cost),
+        each step's change within [lo_dpsi, hi_dpsi] (lo_dpsi default -hi_dpsi).
         wrap: follow each guessed heading the shorter way round (atan2 headings); False: follow
         the unwrapped guess as given (a cold guess that turns a chosen way)."""
-        guess, lim = psi_guess.tolist(), max_dpsi.tolist()
+        guess, his = psi_guess.tolist(), hi_dpsi.tolist()
+        los = [-m for m in his] if lo_dpsi is None else lo_dpsi.tolist()
         out = [float(psi0)]
         two_pi, pi = 2.0 * math.pi, math.pi
         prev = out[0]
         for k in range(len(guess) - 1):
             d = (guess[k + 1] - prev + pi) % two_pi - pi if wrap else guess[k + 1] - prev
-            m = lim[k]
-            prev = prev + (m if d > m else -m if d < -m else d)
+            h, lo = his[k], los[k]
+            prev = prev + (h if d > h else lo if d < lo else d)
             out.append(prev)
         return np.array(out)
+
+    @staticmethod
+    def _limited(disc, psi_guess, psi0, wrap=True, shrink=1.0):
+        return ScpGuidance._rate_limited(psi_guess, psi0, disc.hi_dpsi * shrink, wrap, disc.lo_dpsi * shrink)
 
     def initial_headings(self, problem, disc, warm_start: Plan | None, turn_sign: float = 0.0):
         """First iterate. Cold: turn (rate-limited) onto the bearing to the target, and onto the
@@ -503,10 +557,10 @@ class ScpGuidance:
             guess = np.full(n, psi)
             if problem.target_heading_rad is not None:
                 guess[int(0.7 * n):] = psi + float(wrap_pi(problem.target_heading_rad - psi))
-            return self._rate_limited(guess, problem.heading_rad, disc.max_dpsi * 0.999, wrap=False)
+            return self._limited(disc, guess, problem.heading_rad, wrap=False, shrink=0.999)
         guess = np.interp(disc.t, warm_start.t, warm_start.heading)
         # keep the tail of the old plan shape if the new horizon is longer (hold last heading)
-        return self._rate_limited(guess, problem.heading_rad, disc.max_dpsi * 0.999)
+        return self._limited(disc, guess, problem.heading_rad, shrink=0.999)
 
     # ------------------------------------------------------------------ solve
     def solve(self, problem: GuidanceProblem, warm_start: Plan | None = None,
@@ -650,7 +704,7 @@ class ScpGuidance:
         cost_prev = best_cost
         status, iter_times = "max_iterations", []
         air_psi = None
-        key = (problem.nodes, cs.band, cs.zones)
+        key = (problem.nodes, cs.band, cs.zones, cs.one_sided)
         settled = lambda a, b: abs(a - b) <= st.rel_tol * abs(b) + st.abs_tol  # noqa: E731
         self._P_current = None   # a new plan: its P must be handed to the solver once
         for it in range(self._iteration_cap(max_iterations)):
@@ -670,6 +724,8 @@ class ScpGuidance:
             if cs.zones:
                 A_data[cs.pos_ko], ko_b = self._keep_out_rows(cs, d["ko"], disc, pos_lin, defect, u0, d["beta"][0])
                 b[cs.r_ko:cs.r_ko + cs.zones * cs.M] = ko_b.ravel()
+            if cs.one_sided:
+                A_data[cs.pos_turn], b[cs.r_turn:cs.r_turn + 2 * cs.M] = self._turn_rows(cs, disc, ubar)
             q[cs.i_eps] = alpha5 if phase == 2 else 0.0
             sol, solver = self._solve_conic(key, cs, P, q * scale, A_data, b, solver)
             iters += 1
@@ -679,7 +735,7 @@ class ScpGuidance:
                 break
             x = np.asarray(sol.x)
             ubar = np.vstack([u0, x[:2 * cs.M].reshape(cs.M, 2)])
-            psi = self._rate_limited(np.arctan2(ubar[:, 1], ubar[:, 0]), problem.heading_rad, disc.max_dpsi)
+            psi = self._limited(disc, np.arctan2(ubar[:, 1], ubar[:, 0]), problem.heading_rad)
             j = float(sol.obj_val) / scale + offset
             air_psi = disc.air_displacement(psi)   # reused by the next iteration's defect
             cost, pos, miss = self._true_cost(problem, disc, d, psi, e_f, air_psi)
