@@ -39,6 +39,8 @@ TOPIC = {
     "wind_truth": "/parafoil/wind_truth",
     "touchdown": "/parafoil/touchdown",
     "brake_cmd": "/parafoil/brake_cmd",
+    "brake_state": "/parafoil/brake_state",                    # actuator positions (sim -> control)
+    "turn_authority": "/parafoil/control/turn_authority",      # [min, max] turn rate left after a jam
     "path": "/parafoil/guidance/path",
     "trajectory": "/parafoil/guidance/trajectory",
     "heading_cmd": "/parafoil/guidance/heading_cmd",

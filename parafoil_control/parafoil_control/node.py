@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 from parafoil_common.core import TIME_TOLERANCE_S, HeadingCommand, StampGate
 from parafoil_common.core.settings import SettingsError, setting
+from parafoil_common.core.wire import brake_state_as_received
 from parafoil_common.ros_interface import (
     BRAKE_NAMES,
     TOPIC,
@@ -74,6 +75,11 @@ class ControlNode(Node):
         self.create_subscription(PoseStamped, TOPIC["heading_cmd"], self._on_heading, reliable_qos())
         self.create_subscription(DiagnosticArray, TOPIC["guidance_diag"], self._on_guidance, reliable_qos())
         self.create_subscription(PointStamped, TOPIC["target"], self._on_target, reliable_qos())
+        self.create_subscription(JointState, TOPIC["brake_state"], self._on_brake_state, reliable_qos())
+        from std_msgs.msg import Float64MultiArray
+        self._Float64MultiArray = Float64MultiArray
+        self.pub_authority = self.create_publisher(Float64MultiArray, TOPIC["turn_authority"], latched_qos())
+        self.brakes = None                  # actuator positions (left, right), when the sim/winches report them
         self.output = None                  # newest guidance output: ReferenceTrajectory | HeadingCommand
         self.output_t = None                # the time it was made for
         self.guidance_stamp = -math.inf     # newest sample the guidance acknowledged
@@ -89,6 +95,11 @@ class ControlNode(Node):
         self.stamps = StampGate()          # no command from a sample out of time order
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.01, self._sync_watchdog, clock=self._steady)
+
+    def _on_brake_state(self, msg):
+        pos = dict(zip(msg.name, msg.position))
+        if all(n in pos for n in BRAKE_NAMES):
+            self.brakes = brake_state_as_received((pos[BRAKE_NAMES[0]], pos[BRAKE_NAMES[1]]))
 
     def _on_target_param(self, name):
         self.target = [self.settings.target_x_m, self.settings.target_y_m]
@@ -166,7 +177,14 @@ class ControlNode(Node):
         out_ok = out is not None and (not lost or (t - self.output_t <= self.stale_after_s and (
             isinstance(out, HeadingCommand) or t <= out.t[-1])))
         mode = ("track" if not lost else "track_last_plan") if out_ok else "homing"
-        cmd = self.ctrl.follow(sample, out if out_ok else None, self.target)
+        cmd = self.ctrl.follow(sample, out if out_ok else None, self.target, brakes=self.brakes)
+        if self.ctrl.jam_new is not None:
+            lo, hi = self.ctrl.turn_authority()
+            side = ("left", "right")[self.ctrl.jam_new]
+            at = self.ctrl.jam.jammed[self.ctrl.jam_new]
+            self.get_logger().error(f"control: {side} brake jammed at {at:.2f} (t={t:.1f} s): steering with the "
+                                    f"other; turn authority [{lo:.3f}, {hi:.3f}] rad/s")
+            self.pub_authority.publish(self._Float64MultiArray(data=[float(lo), float(hi)]))
         if cmd.mode in ("invalid_input",):
             mode = "hold_invalid_nav"
         left, right = cmd.left, cmd.right
@@ -198,7 +216,9 @@ class ControlNode(Node):
                 {"left": left, "right": right, "turn_rate_cmd_rps": cmd.turn_rate_cmd_rps,
                  "turn_gain_identified": self.ctrl.map.k, "turn_bias_identified_rps": self.ctrl.map.b,
                  "cmd_mode": cmd.mode, "rejected_stamps": self.stamps.rejected, "nav_mode": nav.mode,
-                 "nav_outliers": nav.outliers, "nav_dead_reckoned": nav.dead_reckoned}))
+                 "nav_outliers": nav.outliers, "nav_dead_reckoned": nav.dead_reckoned,
+                 "brake_jam": ",".join(f"{n}@{p:.3f}" for n, p in zip(("left", "right"), self.ctrl.jam.jammed)
+                                       if p is not None) or "none"}))
 
 
 def main(args=None):

@@ -24,6 +24,7 @@ parafoil_guidance:
     margin_gust_floor_mps: 0.4  # estimated gust RMS below which no margin is kept: what the estimator reports in still air (m/s)
     time_margin_floor_s: 8.0  # no energy margin on the last this-many seconds, where a surplus can no longer be spent (s)
     estimate_gust: true  # plan with the in-flight gust estimate, decaying over the plan, and the filter's airspeed
+    authority_fraction: 0.6  # after a brake jam, plans use this fraction of the turn authority the controller reports left (the rest is its feedback room)
     estimate_wind_bias: false  # plan with the in-flight estimate of the forecast error (the estimator's slow average), held constant over altitude
     # ScpSettings
     scp_max_iterations: 35  # SCP iteration cap (the paper: < 35)

@@ -9,6 +9,7 @@ stay responsive while it solves; only the newest navigation sample is kept.
 Every processed sample is acknowledged by a diagnostics message with the sample's stamp (the
 controller uses it to act on the newest plan in lockstep runs).
 """
+import math
 import threading
 import time
 from dataclasses import dataclass
@@ -74,6 +75,8 @@ class GuidanceNode(Node):
         self.create_subscription(PointStamped, TOPIC["target"], self._on_target, reliable_qos())
         if self.kind == "scp":
             self._init_keep_out(Float64MultiArray, Path)
+            self.create_subscription(Float64MultiArray, TOPIC["turn_authority"], self._on_turn_authority,
+                                     latched_qos())
         self.wind = None
         self.stamps = StampGate()          # no plan from a sample out of time order
         self._cv = threading.Condition()
@@ -114,6 +117,16 @@ class GuidanceNode(Node):
 
         self.add_on_set_parameters_callback(on_set)
         self.create_subscription(Float64MultiArray, TOPIC["keep_out"], self._on_keep_out, latched_qos())
+
+    def _on_turn_authority(self, msg):
+        data = list(msg.data)
+        if len(data) != 2 or not all(map(math.isfinite, data)) or not data[0] < data[1]:
+            self.get_logger().error(f"guidance: turn authority ignored: expected [min, max] rad/s, got {data}")
+            return
+        self.guidance.set_turn_authority(*data)
+        lo, hi = self.guidance.turn_bounds
+        self.get_logger().warning(f"guidance: turn authority [{data[0]:.3f}, {data[1]:.3f}] rad/s reported (a "
+                                  f"brake jam): planning within [{lo:.3f}, {hi:.3f}] rad/s")
 
     def _on_keep_out(self, msg):
         try:

@@ -81,6 +81,8 @@ class SimNode(Node):
         self._ClockMsg, self._Vec = ClockMsg, Vector3Stamped
         self.pub_clock = self.create_publisher(ClockMsg, TOPIC["clock"], 10)
         self.pub_odom = self.create_publisher(Odometry, TOPIC["odom"], reliable_qos())
+        self.pub_brake_state = self.create_publisher(JointState, TOPIC["brake_state"], reliable_qos())
+        self._JointState = JointState
         self.pub_wind = self.create_publisher(Float64MultiArray, TOPIC["wind_profile"], latched_qos())
         self.pub_wind_truth = self.create_publisher(Vector3Stamped, TOPIC["wind_truth"], reliable_qos())
         self.pub_td = self.create_publisher(DiagnosticArray, TOPIC["touchdown"], latched_qos())
@@ -115,6 +117,12 @@ class SimNode(Node):
         nav = self.sim.nav()
         t = self.sim.t
         self._publish_clock(t)
+        # the actuators' positions (winch encoders), before the sample they go with
+        bs = self._JointState()
+        bs.header.stamp = to_stamp(nav.t)
+        bs.name = list(BRAKE_NAMES)
+        bs.position = [float(b) for b in self.sim.brakes]
+        self.pub_brake_state.publish(bs)
         # stamped with the measurement time (older than /clock by the navigation latency)
         self.pub_odom.publish(odometry_msg(nav))
         w = self.sim.truth()["wind_mps"]

@@ -12,7 +12,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from parafoil_common.core import HeadingCommand, NavState, WindProfile, landing_errors
-from parafoil_common.core.wire import heading_command_as_received, nav_as_received, reference_as_received
+from parafoil_common.core.wire import (
+    brake_state_as_received,
+    heading_command_as_received,
+    nav_as_received,
+    reference_as_received,
+)
 from parafoil_control.core import ControllerGains, TrackingController
 from parafoil_guidance.core import make_guidance
 from parafoil_sim.core.scenario import (
@@ -85,7 +90,11 @@ def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) 
         if out is not received[0]:
             received = (out, None if out is None else heading_command_as_received(out)
                         if isinstance(out, HeadingCommand) else reference_as_received(out))
-        cmd = ctrl.follow(used, received[1])
+        cmd = ctrl.follow(used, received[1], brakes=brake_state_as_received(sim.brakes))
+        if ctrl.jam_new is not None:       # the controller found a jammed brake: plan with what is left
+            flags.add(f"jam_detected_{('left', 'right')[ctrl.jam_new]}")
+            if hasattr(guidance, "set_turn_authority"):
+                guidance.set_turn_authority(*ctrl.turn_authority())
         if observer is not None:
             observer(nav.t, nav, guidance, sim)
         if not (math.isfinite(cmd.left) and math.isfinite(cmd.right)):  # pragma: no cover - guarded

@@ -26,7 +26,7 @@ SCHEMAS = {
     "parafoil/control": {
         "left": float, "right": float, "turn_rate_cmd_rps": float, "turn_gain_identified": float, "cmd_mode": str,
         "rejected_stamps": int, "nav_mode": str, "nav_outliers": int, "nav_dead_reckoned": int,
-        "turn_bias_identified_rps": float,
+        "turn_bias_identified_rps": float, "brake_jam": str,
     },
     "parafoil/touchdown": {
         "t_s": float, "x_m": float, "y_m": float, "miss_m": float, "heading_error_deg": float,

@@ -76,3 +76,8 @@ def reference_as_received(ref: ReferenceTrajectory) -> ReferenceTrajectory:
 def heading_command_as_received(cmd: HeadingCommand) -> HeadingCommand:
     return HeadingCommand(t=ros_time_s(cmd.t),
                           heading_rad=quaternion_to_yaw(*yaw_to_quaternion(float(cmd.heading_rad))))
+
+
+def brake_state_as_received(brakes):
+    """Actuator positions (left, right) as a sensor_msgs/JointState carries them (float64: exact)."""
+    return (float(brakes[0]), float(brakes[1]))

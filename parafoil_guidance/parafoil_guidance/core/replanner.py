@@ -55,6 +55,8 @@ class ReplanSettings:
                                               "can no longer be spent (s)", 0.0, 600.0)
     estimate_gust: bool = setting(True, "plan with the in-flight gust estimate, decaying over the plan, and the "
                                         "filter's airspeed")
+    authority_fraction: float = setting(0.6, "after a brake jam, plans use this fraction of the turn authority "
+                                             "the controller reports left (the rest is its feedback room)", 0.1, 1.0)
     estimate_wind_bias: bool = setting(False, "plan with the in-flight estimate of the forecast error (the "
                                               "estimator's slow average), held constant over altitude")
 
@@ -85,6 +87,15 @@ class Replanner:
         self.last_error = ""
         self.keep_out: tuple = ()          # KeepOutZone, ...: every plan keeps out of them
         self.nav_filter = NavFilter()      # GNSS outages and outliers: no plan from a sample that is not a fix
+        self.turn_bounds = None            # (min, max) turn rate after a jam (set_turn_authority); None: symmetric
+
+    def set_turn_authority(self, min_rps, max_rps):
+        """The turn rates the brakes can still give (rad/s, + left; after a jam, from the controller):
+        plans keep authority_fraction of each side, within max_turn_rate_rps, and replan now. A
+        side with no authority left keeps a sliver (0.002 rad/s): the plan can fly straight."""
+        f, cap, sliver = self.s.authority_fraction, self.s.max_turn_rate_rps, 0.002
+        self.turn_bounds = (max(-cap, min(f * min_rps, -sliver)), min(cap, max(f * max_rps, sliver)))
+        self.t_last = -math.inf
 
     def set_keep_out(self, zones):
         """New keep-out zones (a tuple of KeepOutZone): replan at the next sample."""
@@ -176,7 +187,8 @@ class Replanner:
                 x_m=x, y_m=y, z_m=z, heading_rad=float(heading), target_x_m=self.s.target_x_m,
                 target_y_m=self.s.target_y_m, target_heading_rad=self.landing_heading(wind),
                 airspeed_mps=self.airspeed, sink_rate_mps=self._planning_sink(z),
-                max_turn_rate_rps=self.s.max_turn_rate_rps,
+                max_turn_rate_rps=self.s.max_turn_rate_rps if self.turn_bounds is None else self.turn_bounds[1],
+                min_turn_rate_rps=None if self.turn_bounds is None else self.turn_bounds[0],
                 wind=self.planning_wind(wind, z),
                 weights=Weights(miss=self.s.miss_weight, heading=self.s.heading_weight,
                                 turn_accel=self.s.turn_accel_weight),
