@@ -92,7 +92,8 @@ class Replanner:
     def set_turn_authority(self, min_rps, max_rps):
         """The turn rates the brakes can still give (rad/s, + left; after a jam, from the controller):
         plans keep authority_fraction of each side, within max_turn_rate_rps, and replan now. A
-        side with no authority left keeps a sliver (0.002 rad/s): the plan can fly straight."""
+        side with no authority left keeps a sliver (0.002 rad/s): the plan can fly straight. The
+        energy margin goes: it is spent by symmetric braking, which a jammed brake no longer allows."""
         f, cap, sliver = self.s.authority_fraction, self.s.max_turn_rate_rps, 0.002
         self.turn_bounds = (max(-cap, min(f * min_rps, -sliver)), min(cap, max(f * max_rps, sliver)))
         self.t_last = -math.inf
@@ -147,6 +148,8 @@ class Replanner:
 
     def _planning_sink(self, z):
         m, t_floor = self.s.time_margin, self.s.time_margin_floor_s
+        if self.turn_bounds is not None:
+            m = 0.0   # after a jam the symmetric brake cannot burn a surplus: plan with the time there is
         if self.s.margin_gust_reference_mps:
             lo = self.s.margin_gust_floor_mps
             m *= min(1.0, max(0.0, (self.wind_estimator.gust_rms_mps - lo) /
@@ -182,19 +185,20 @@ class Replanner:
             xr, yr = ref.x_m, ref.y_m
             if math.hypot(x - xr, y - yr) < self.s.replan_deviation_m:
                 return None
+        max_rate = self.s.max_turn_rate_rps if self.turn_bounds is None else self.turn_bounds[1]
         try:
             problem = GuidanceProblem(
                 x_m=x, y_m=y, z_m=z, heading_rad=float(heading), target_x_m=self.s.target_x_m,
                 target_y_m=self.s.target_y_m, target_heading_rad=self.landing_heading(wind),
                 airspeed_mps=self.airspeed, sink_rate_mps=self._planning_sink(z),
-                max_turn_rate_rps=self.s.max_turn_rate_rps if self.turn_bounds is None else self.turn_bounds[1],
+                max_turn_rate_rps=max_rate,
                 min_turn_rate_rps=None if self.turn_bounds is None else self.turn_bounds[0],
                 wind=self.planning_wind(wind, z),
                 weights=Weights(miss=self.s.miss_weight, heading=self.s.heading_weight,
                                 turn_accel=self.s.turn_accel_weight),
                 turn_rate_rps=self.plan.sample(t).turn_rate_rps if self.plan is not None else None,
                 nodes=self.s.nodes, t0_s=float(t), final_approach_s=self.s.final_approach_s,
-                final_approach_turn_rate_rps=self.s.final_approach_turn_rate_rps, keep_out=self.keep_out)
+                final_approach_turn_rate_rps=min(self.s.final_approach_turn_rate_rps, max_rate), keep_out=self.keep_out)
         except ProblemError as e:
             self.last_error = f"problem rejected: {e}"
             return None
