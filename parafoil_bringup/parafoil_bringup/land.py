@@ -40,7 +40,7 @@ def _latest(runs_dir, run_id):
 GUIDANCE_EXECUTABLES = {"scp": ("guidance_node", "guidance.yaml"), "em": ("em_node", "em.yaml")}
 
 
-def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp", vehicle=None):
+def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp", vehicle=None, kill_guidance_at_s=None):
     env = dict(os.environ)
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     env["ROS_DOMAIN_ID"] = str(random.Random(os.getpid() ^ int(time.time())).randint(1, 101))
@@ -67,6 +67,8 @@ def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp", vehicle=None):
           "-p", f"seed:={seed}", "-p", "exit_on_touchdown:=true", "-p", "start_when_subscribers:=3",
           *(("-p", f"vehicle:={vehicle}") if vehicle else ()), *extra_sim)
     rc = None
+    clock = _SimClock(env) if kill_guidance_at_s is not None else None
+    restarted = None
     try:
         while time.monotonic() - t0 < timeout_s:
             rc = procs["sim"][0].poll()
@@ -76,9 +78,25 @@ def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp", vehicle=None):
             if dead:
                 print(f"land: {', '.join(dead)} exited early (see {out}/<node>.log)", file=sys.stderr)
                 break
-            time.sleep(0.05)
+            if clock is not None:
+                clock.spin(0.05)
+                if restarted is None and clock.t >= kill_guidance_at_s:
+                    # the fault: SIGKILL (no clean shutdown), then the same node started again, cold
+                    procs["guidance"][0].kill()
+                    procs["guidance"][0].wait()
+                    procs["guidance"][1].close()
+                    procs["guidance_killed"] = procs.pop("guidance")
+                    start("guidance", "parafoil_guidance", exe, "--params-file",
+                          os.path.join(_share("parafoil_guidance"), "config", params), *sim_time)
+                    restarted = clock.t
+                    print(f"land: guidance killed at t={clock.t:.1f} s sim time and started again", flush=True)
+            else:
+                time.sleep(0.05)
     except KeyboardInterrupt:
         print("land: interrupted, stopping the nodes", file=sys.stderr)
+    finally:
+        if clock is not None:
+            clock.close()
     flight_wall = time.monotonic() - t0
     time.sleep(0.3)  # the recorder receives the latched touchdown
     for name in ("sim", "control", "guidance", "recorder"):
@@ -86,6 +104,33 @@ def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp", vehicle=None):
     for p, log in procs.values():
         log.close()
     return rc, flight_wall, {n: p.returncode for n, (p, _) in procs.items()}
+
+
+class _SimClock:
+    """The sim's /clock, read by land itself (only to place a fault at a sim time)."""
+
+    def __init__(self, env):
+        import rclpy
+        from rclpy.context import Context
+        from rosgraph_msgs.msg import Clock
+        self.t = 0.0
+        self._ctx = Context()
+        rclpy.init(context=self._ctx, domain_id=int(env["ROS_DOMAIN_ID"]))
+        self._node = rclpy.create_node("land_clock", context=self._ctx)
+        self._node.create_subscription(Clock, "/clock", self._on, 10)
+        from rclpy.executors import SingleThreadedExecutor
+        self._ex = SingleThreadedExecutor(context=self._ctx)
+        self._ex.add_node(self._node)
+
+    def _on(self, msg):
+        self.t = msg.clock.sec + msg.clock.nanosec * 1e-9
+
+    def spin(self, timeout_s):
+        self._ex.spin_once(timeout_sec=timeout_s)
+
+    def close(self):
+        self._node.destroy_node()
+        self._ctx.try_shutdown()
 
 
 def _wait_for_subscribers(env, timeout_s):
@@ -133,6 +178,8 @@ def main(argv=None):
                     help="scp (guidance_node) or em (em_node, the energy-management baseline)")
     ap.add_argument("--vehicle", default=None, help="bundled vehicle name or vehicle YAML file (default: sim.yaml's)")
     ap.add_argument("--in-process", action="store_true", help="ROS-free closed loop instead of the node set")
+    ap.add_argument("--kill-guidance-at", type=float, default=None, metavar="T",
+                    help="fault: SIGKILL the guidance node at sim time T (s) and start it again")
     args = ap.parse_args(argv)
     if args.vehicle:
         from parafoil_sim.core.vehicle import VehicleError, resolve_vehicle
@@ -150,7 +197,8 @@ def main(argv=None):
     print(f"land: flying the default mission (parafoil_sim/config/sim.yaml, seed {args.seed}, {args.guidance} "
           f"guidance) through 4 ROS processes; logs and bag in {out}", flush=True)
     w0 = time.monotonic()
-    rc, flight_wall, codes = fly_ros(out, args.seed, args.timeout, guidance=args.guidance, vehicle=args.vehicle)
+    rc, flight_wall, codes = fly_ros(out, args.seed, args.timeout, guidance=args.guidance, vehicle=args.vehicle,
+                                     kill_guidance_at_s=args.kill_guidance_at)
     from .core.bag import BagError
     from .report import report
     try:

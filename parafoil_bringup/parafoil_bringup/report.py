@@ -40,13 +40,19 @@ def analyse(dec):
     cmd = np.array([[m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, *m.position[:2]]
                     for _, m in dec["/parafoil/brake_cmd"] if len(m.position) >= 2]).reshape(-1, 3)
     plans = [p for p in (plan_from_trajectory(m) for _, m in dec["/parafoil/guidance/trajectory"]) if p is not None]
-    solves = []
+    solves, restarts, last_count = [], [], 0
     for _, m in dec["/parafoil/guidance/diagnostics"]:
         v = diagnostic_values(m)
+        # a guidance node that restarted counts its plans from 1 again: the restart is in the bag
+        if isinstance(v.get("plans"), int):
+            if v["plans"] < last_count:
+                restarts.append(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9)
+            last_count = v["plans"]
         if v.get("new_plan") is True and "solve_time_ms" in v:
             solves.append((m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, v["solve_time_ms"],
                            v.get("iterations", 0), v.get("status", "")))
-    summary = {"flight_time_s": float(t[-1] - t[0]), "odometry_samples": len(t), "plans": len(plans)}
+    summary = {"flight_time_s": float(t[-1] - t[0]), "odometry_samples": len(t), "plans": len(plans),
+               "guidance_restarts_at_s": restarts}
     if dec["/parafoil/touchdown"]:
         td = diagnostic_values(dec["/parafoil/touchdown"][-1][1])
         for k in ("miss_m", "heading_error_deg", "touchdown_vertical_mps", "touchdown_horizontal_mps", "x_m", "y_m",
