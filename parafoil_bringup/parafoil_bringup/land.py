@@ -74,7 +74,7 @@ def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp", vehicle=None, ki
             rc = procs["sim"][0].poll()
             if rc is not None:
                 break
-            dead = [n for n, (p, _) in procs.items() if p.poll() is not None and n != "sim"]
+            dead = [n for n, (p, _) in procs.items() if p.poll() is not None and n not in ("sim", "guidance_killed")]
             if dead:
                 print(f"land: {', '.join(dead)} exited early (see {out}/<node>.log)", file=sys.stderr)
                 break
@@ -82,8 +82,8 @@ def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp", vehicle=None, ki
                 clock.spin(0.05)
                 if restarted is None and clock.t >= kill_guidance_at_s:
                     # the fault: SIGKILL (no clean shutdown), then the same node started again, cold
-                    procs["guidance"][0].kill()
-                    procs["guidance"][0].wait()
+                    os.killpg(procs["guidance"][0].pid, signal.SIGKILL)   # the whole process group:
+                    procs["guidance"][0].wait()                           # ros2 run and the node
                     procs["guidance"][1].close()
                     procs["guidance_killed"] = procs.pop("guidance")
                     start("guidance", "parafoil_guidance", exe, "--params-file",
@@ -180,6 +180,9 @@ def main(argv=None):
     ap.add_argument("--in-process", action="store_true", help="ROS-free closed loop instead of the node set")
     ap.add_argument("--kill-guidance-at", type=float, default=None, metavar="T",
                     help="fault: SIGKILL the guidance node at sim time T (s) and start it again")
+    ap.add_argument("--rate-factor", type=float, default=None, metavar="X",
+                    help="sim speed, x real time (default: as fast as the nodes answer). A restart takes wall "
+                         "time: at x1 it costs the flight what it would cost a real one")
     args = ap.parse_args(argv)
     if args.vehicle:
         from parafoil_sim.core.vehicle import VehicleError, resolve_vehicle
@@ -197,8 +200,9 @@ def main(argv=None):
     print(f"land: flying the default mission (parafoil_sim/config/sim.yaml, seed {args.seed}, {args.guidance} "
           f"guidance) through 4 ROS processes; logs and bag in {out}", flush=True)
     w0 = time.monotonic()
-    rc, flight_wall, codes = fly_ros(out, args.seed, args.timeout, guidance=args.guidance, vehicle=args.vehicle,
-                                     kill_guidance_at_s=args.kill_guidance_at)
+    extra_sim = ("-p", f"rate_factor:={args.rate_factor}") if args.rate_factor is not None else ()
+    rc, flight_wall, codes = fly_ros(out, args.seed, args.timeout, extra_sim=extra_sim, guidance=args.guidance,
+                                     vehicle=args.vehicle, kill_guidance_at_s=args.kill_guidance_at)
     from .core.bag import BagError
     from .report import report
     try:
