@@ -85,6 +85,7 @@ def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp", vehicle=None, ki
                     os.killpg(procs["guidance"][0].pid, signal.SIGKILL)   # the whole process group:
                     procs["guidance"][0].wait()                           # ros2 run and the node
                     procs["guidance"][1].close()
+                    os.replace(os.path.join(out, "guidance.log"), os.path.join(out, "guidance_killed.log"))
                     procs["guidance_killed"] = procs.pop("guidance")
                     start("guidance", "parafoil_guidance", exe, "--params-file",
                           os.path.join(_share("parafoil_guidance"), "config", params), *sim_time)
