@@ -108,8 +108,8 @@ def test_guidance_stopped_mid_flight_controller_flies_last_plan_then_homes(ros_c
     assert math.isfinite(res["miss_m"])
 
 
-def _ros2(*args, **kw):
-    return subprocess.run([sys.executable, ROS2, *args], capture_output=True, text=True, timeout=120, **kw)
+def _ros2(*args, timeout=120, **kw):
+    return subprocess.run([sys.executable, ROS2, *args], capture_output=True, text=True, timeout=timeout, **kw)
 
 
 @pytest.mark.parametrize("pkg,exe,arg,msg", [
@@ -434,3 +434,20 @@ def test_a_flight_through_ros_keeps_out_of_a_zone_and_the_bag_shows_it(ros_conte
           f"{np.hypot(*(flown - centre).T).min():.1f} m (radius {radius} m), miss {res['miss_m']:.1f} m "
           f"(free {free['miss_m']:.1f} m)")
     assert np.hypot(*(flown - centre).T).min() >= radius
+
+
+def test_land_with_the_guidance_killed_and_restarted_records_the_restart(tmp_path):
+    """Multi-process: the guidance node is SIGKILLed at t = 60 s and started again; the flight
+    lands, the restart is in the bag (the plan counter starts again), both logs are kept. (At
+    full speed the restart's wall time is many seconds of flight; the x1 figure is in
+    docs/results.md.)"""
+    import json
+    r = _ros2("run", "parafoil_bringup", "land", "--kill-guidance-at", "60", "--runs-dir", str(tmp_path),
+              timeout=300)
+    assert "guidance killed at t=60" in r.stdout, r.stdout + r.stderr
+    (run_dir,) = [p for p in tmp_path.iterdir() if p.is_dir() and not p.is_symlink()]
+    s = json.load(open(run_dir / "summary.json"))
+    assert s["touchdown"] == "touchdown" and math.isfinite(s["miss_m"])
+    assert len(s["guidance_restarts_at_s"]) == 1 and 60.0 <= s["guidance_restarts_at_s"][0] < s["flight_time_s"]
+    assert s["exit_codes"]["guidance_killed"] == -9 and s["exit_codes"]["guidance"] == 0
+    assert (run_dir / "guidance_killed.log").stat().st_size > 0 and (run_dir / "guidance.log").stat().st_size > 0
