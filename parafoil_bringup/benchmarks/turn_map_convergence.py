@@ -4,8 +4,9 @@
 The controller's map psi_dot = -k da + b (parafoil_control TurnRateMap) is identified in flight.
 A rigging asymmetry delta is a trim turn rate b = -k_true delta; a turn-response scale s makes
 k_true = s k_nominal. For each default-campaign seed, the same flight is flown without the fault
-and with it; reported: the identified b (or k / k without the fault) at touchdown, and the time
-after release from which the estimate stays within 20 % (b) or 10 % (k) of its touchdown value.
+and with it; reported: the identified b (or k / k without the fault) at touchdown, the time after
+release at which the estimate first comes within 20 % (b) or 10 % (k) of its touchdown value, and
+the time from which it stays there (the forgetting RLS keeps moving with the turns it sees).
 Usage: python parafoil_bringup/benchmarks/turn_map_convergence.py [--runs 20] [--jobs 2]
 Prints a table, last line JSON.
 """
@@ -41,10 +42,13 @@ def fly(seed, fault):
     return res["miss_m"], np.array(trace)
 
 
-def settle_time(trace, col, rel):
-    """First time after which the estimate stays within rel of its final value."""
+def settle_time(trace, col, rel, first=False):
+    """Time after which the estimate stays within rel of its final value (first=True: the first
+    time it comes within rel of it)."""
     final = trace[-1, col]
     off = np.abs(trace[:, col] - final) > rel * max(abs(final), 1e-6)
+    if first:
+        return float(trace[np.argmin(off), 0])
     return float(trace[np.flatnonzero(off)[-1] + 1, 0]) if off.any() else float(trace[0, 0])
 
 
@@ -52,9 +56,10 @@ def one(args):
     seed, name = args
     miss0, base = fly(seed, {})
     miss, tr = fly(seed, CASES[name])
-    if name.startswith("rigging"):
-        return name, seed, miss0, miss, float(tr[-1, 2]), settle_time(tr, 2, 0.2), float(tr[-1, 0])
-    return name, seed, miss0, miss, float(tr[-1, 1] / base[-1, 1]), settle_time(tr, 1, 0.1), float(tr[-1, 0])
+    col, rel = (2, 0.2) if name.startswith("rigging") else (1, 0.1)
+    est = float(tr[-1, 2]) if col == 2 else float(tr[-1, 1] / base[-1, 1])
+    return (name, seed, miss0, miss, est, settle_time(tr, col, rel), float(tr[-1, 0]),
+            settle_time(tr, col, rel, first=True))
 
 
 def main():
@@ -66,20 +71,21 @@ def main():
     with Pool(args.jobs) as pool:
         rows = pool.map(one, jobs)
     out = {}
-    print("| case | runs | identified at touchdown (median) | settled after (median / p90, s) | flight (s) | "
-          "miss without / with the fault (median, m) |")
-    print("|---|---|---|---|---|---|")
+    print("| case | runs | identified at touchdown (median) | first within, median (s) | stays within after, "
+          "median / p90 (s) | flight (s) | miss without / with the fault (median, m) |")
+    print("|---|---|---|---|---|---|---|")
     for c in CASES:
         r = [x for x in rows if x[0] == c]
-        est, settle, flight = (np.array([x[i] for x in r]) for i in (4, 5, 6))
+        est, settle, flight, first = (np.array([x[i] for x in r]) for i in (4, 5, 6, 7))
         m0, m1 = np.median([x[2] for x in r]), np.median([x[3] for x in r])
         what = "b (rad/s)" if c.startswith("rigging") else "k / k without the fault"
-        print(f"| {c} | {len(r)} | {what} {np.median(est):+.3f} | {np.median(settle):.0f} / "
+        print(f"| {c} | {len(r)} | {what} {np.median(est):+.3f} | {np.median(first):.0f} | {np.median(settle):.0f} / "
               f"{np.percentile(settle, 90):.0f} | {np.median(flight):.0f} | {m0:.2f} / {m1:.2f} |")
         key = c.replace(" ", "_").replace("+", "p").replace("-", "m").replace(".", "")
         out.update({f"{key}_identified_median": round(float(np.median(est)), 4),
                     f"{key}_settle_s_median": round(float(np.median(settle)), 1),
                     f"{key}_settle_s_p90": round(float(np.percentile(settle, 90)), 1),
+                    f"{key}_first_within_s_median": round(float(np.median(first)), 1),
                     f"{key}_miss_ratio": round(float(m1 / m0), 3)})
     print(json.dumps(out))
 
