@@ -13,6 +13,7 @@
   <depend>parafoil_sim</depend>
   <depend>ament_index_python</depend>
   <depend>rclpy</depend>
+  <depend>rosgraph_msgs</depend>
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
   <exec_depend>python3-dask</exec_depend>

@@ -585,7 +585,7 @@ class ScpGuidance:
         if plan.status == "solver_failure" or not self._poor(problem, plan, warm=warm_start is not None):
             return self._verdict(problem, plan)
         plans = [plan]
-        for psi in self._ranked_starts(problem):
+        for psi in self._ranked_starts(problem, warm_start):
             time_left = st.time_budget_s - (time.perf_counter() - t_start)
             if len(plans) > st.extra_starts or time_left <= 0.0:
                 break
@@ -627,8 +627,16 @@ class ScpGuidance:
         ko = self._keep_out_data(problem, disc, self._problem_structure(problem))
         return float(np.max(ko["node_radius"][:, -1] - np.hypot(*(ko["centre"] - disc.target).T)))
 
-    def _ranked_starts(self, problem):
-        """Distinct initial headings for the extra starts, cheapest flown guess first."""
+    def _ranked_starts(self, problem, warm_start=None):
+        """Distinct initial headings for the extra starts, cheapest flown guess first. After a poor
+        warm replan the first extra start is the warm plan itself solved cold (phase 1, whose
+        speed slack lets the iterates leave the local optimum the warm solve settled in): a
+        flight is best served by a plan near the one it flies. On the `make land` mission one warm
+        replan (t = 122 s) converged 30 m off: the best-ranked guess, a left loop against the
+        right turn being flown, reached the target and the flight landed 15.3 m off (34 deg);
+        starting from the warm plan it lands 11.2 m off (7 deg); single-start, 8.7 m. On 150
+        noise-free default-campaign flights (7 with a multi-start) the median and p95 are the
+        same either way."""
         disc = _Discretization(problem)
         d = self._plan_data(problem, disc, self._problem_structure(problem))
         psi_f = problem.target_heading_rad
@@ -638,6 +646,8 @@ class ScpGuidance:
         if abs(turn) > 0.5 * math.pi:   # the cold guess, turning the long way round
             guesses.append(self.initial_headings(problem, disc, None, turn_sign=-math.copysign(1.0, turn)))
         ranked = sorted(guesses, key=lambda psi: self._true_cost(problem, disc, d, psi, e_f)[0])
+        if warm_start is not None and len(warm_start.t) >= 2:
+            ranked.insert(0, self.initial_headings(problem, disc, warm_start))
         distinct = []
         for psi in ranked:
             if not any(np.allclose(psi, q, atol=1e-9) for q in distinct):
