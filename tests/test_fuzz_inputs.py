@@ -122,6 +122,35 @@ def test_campaign_overrides_give_a_campaign_error_or_a_valid_campaign(overrides)
 
 
 @FUZZ
+@given(st.dictionaries(st.sampled_from(["gnss_outage_s", "brake_jam", "rigging_asymmetry", "turn_rate_scale",
+                                        "nav_outlier_rate_hz"]), hostile_values, max_size=3))
+def test_fault_sections_give_a_campaign_error_or_valid_faults(faults):
+    from parafoil_bringup.core.campaign import CampaignError, load_campaign, scenario
+    from parafoil_sim.core.faults import Faults
+    try:
+        cfg = load_campaign(overrides={"faults": faults})
+    except CampaignError as e:
+        assert str(e) and "\n" not in str(e)
+        return
+    scn = scenario(cfg, 1, "scp")
+    assert isinstance(scn.faults(), Faults)
+
+
+@FUZZ
+@given(st.lists(hostile_numbers, max_size=10))
+def test_keep_out_parameter_arrays_give_a_problem_error_or_zones(values):
+    """The guidance node's keep_out parameter / topic layout: flat x, y, radius_m triples."""
+    from parafoil_guidance.core import ProblemError
+    from parafoil_guidance.core.problem import keep_out_from_triples
+    try:
+        zones = keep_out_from_triples(values)
+    except ProblemError as e:
+        assert str(e) and "\n" not in str(e)
+        return
+    assert len(zones) == len(values) // 3 and all(z.radius_m > 0 and math.isfinite(z.x_m) for z in zones)
+
+
+@FUZZ
 @given(st.text(max_size=200))
 def test_campaign_files_of_any_text_are_read_or_refused(tmp_path_factory, text):
     from parafoil_bringup.core.campaign import CampaignError, load_campaign
