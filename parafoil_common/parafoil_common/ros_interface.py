@@ -365,12 +365,13 @@ def run_node(factory, args=None, name="node"):
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        # a second SIGINT/SIGTERM (a launcher signalling the process group while `ros2 run` also
+        # forwards it) must not interrupt the shutdown: it truncated a bag mid-chunk, and landing
+        # between the first signal and this line it raised a KeyboardInterrupt traceback
+        _ignore_stop_signals()
         if node is not None:
             close = getattr(node, "close", None)
             if close:
-                # a second SIGINT/SIGTERM (a launcher signalling the process group while `ros2 run`
-                # also forwards it) must not interrupt the close: it truncated a bag mid-chunk
-                _ignore_stop_signals()
                 close()
             node.destroy_node()
         if rclpy.ok():
