@@ -42,3 +42,34 @@ def test_guidance_wind_override_and_observer_see_the_same_flight():
     again = run(Scenario(**scn), guidance_wind=known_wind(Scenario(**scn), truth_wind(Scenario(**scn))))
     assert again["touchdown_x_m"] == base["touchdown_x_m"] and again["touchdown_y_m"] == base["touchdown_y_m"]
     assert len(gusts) > 100 and np.std(np.array(gusts)[:, 0]) > 0.05   # light turbulence seen by the observer
+
+
+def test_single_reference_flies_one_plan_to_the_ground():
+    """single_reference: the paper's Fig. 'landing' mode, one plan at release tracked to touchdown."""
+    from parafoil_guidance.core import replanner
+    made = []
+    orig = replanner.Replanner.update
+
+    def spy(self, *a, **k):
+        p = orig(self, *a, **k)
+        if p is not None:
+            made.append(p)
+        return p
+    replanner.Replanner.update = spy
+    try:
+        res = run(Scenario(seed=3, z_m=200.0, x_m=150.0, y_m=40.0, single_reference=True))
+    finally:
+        replanner.Replanner.update = orig
+    assert len(made) == 1 and res["replans"] == 1 and math.isfinite(res["miss_m"])
+    assert made[0].t[-1] >= res["flight_time_s"] - 5.0      # the plan spans the descent (no energy margin)
+
+
+def test_perfect_wind_knowledge_plans_with_the_realized_wind():
+    """wind_knowledge perfect: the guidance's wind is the mean profile plus the gusts the flight
+    meets (recorded on a first flight of the seed), so the guidance's plans see the gusts: over 6
+    seeds in light turbulence the median miss falls well below the forecast's."""
+    from parafoil_bringup.core.campaign import load_campaign, scenario
+    forecast = [run(scenario(load_campaign(), s, "scp"))["miss_m"] for s in range(6)]
+    perfect = [run(scenario(load_campaign(overrides={"wind_knowledge": "perfect"}), s, "scp"))["miss_m"]
+               for s in range(6)]
+    assert np.median(perfect) < 0.7 * np.median(forecast), (perfect, forecast)

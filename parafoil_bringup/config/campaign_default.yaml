@@ -23,6 +23,9 @@ nav_latency_s: 0.1
 # the wind the guidance knows: here the true mean profile (a forecast error campaign sets these)
 forecast_bias_mps: 0.0
 forecast_random_mps: 0.0
+wind_knowledge: forecast           # forecast: the known profile above; perfect: the realized wind, gusts
+                                   # included, over altitude (the paper's "known wind distribution")
+single_reference: false            # true: one SCP plan at release, tracked to the ground, no replanning
 replan: {}                         # ReplanSettings overrides (parafoil_guidance/core/replanner.py)
 gains: {}                          # ControllerGains overrides (parafoil_control/core/tracking.py)
 wind_estimator: {}                 # WindEstimatorSettings overrides (parafoil_guidance/core/wind_estimator.py)

@@ -95,6 +95,10 @@ def load_campaign(path=None, overrides=None):
     if cfg["turbulence"] not in TURBULENCE_LEVELS:
         raise CampaignError(f"turbulence must be none|light|moderate|severe (got {cfg['turbulence']!r})")
     cfg["faults"] = _faults(cfg.get("faults") or {})
+    if cfg["wind_knowledge"] not in ("forecast", "perfect"):
+        raise CampaignError(f"wind_knowledge must be forecast|perfect (got {cfg['wind_knowledge']!r})")
+    if not isinstance(cfg["single_reference"], bool):
+        raise CampaignError(f"single_reference must be true|false (got {cfg['single_reference']!r})")
     for k, settings in _SETTINGS.items():
         if not isinstance(cfg[k], dict):
             raise CampaignError(f"{k} must be a mapping")
@@ -191,7 +195,8 @@ def scenario(cfg, seed, guidance):
         nav_velocity_std_mps=u("nav_velocity_std_mps"), nav_heading_std_rad=math.radians(u("nav_heading_std_deg")),
         nav_latency_s=u("nav_latency_s"), forecast_bias_mps=(b * math.cos(bias_dir), b * math.sin(bias_dir)),
         forecast_random_mps=u("forecast_random_mps"), replan=dict(cfg["replan"]), gains=dict(cfg["gains"]),
-        wind_estimator=dict(cfg["wind_estimator"]), **_fault_draws(cfg, seed, z0),
+        wind_estimator=dict(cfg["wind_estimator"]), wind_knowledge=cfg["wind_knowledge"],
+        single_reference=cfg["single_reference"], **_fault_draws(cfg, seed, z0),
     )
 
 

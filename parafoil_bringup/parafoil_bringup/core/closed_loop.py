@@ -29,7 +29,8 @@ from parafoil_sim.core.scenario import (
     truth_wind,
 )
 
-__all__ = ["Scenario", "known_wind", "run", "scenario_from_sim_yaml", "truth_wind"]
+__all__ = ["Scenario", "fly_with_perfect_wind", "gust_recorder", "known_wind", "preview_profile", "run",
+           "scenario_from_sim_yaml", "truth_wind"]
 
 
 @dataclass
@@ -41,6 +42,11 @@ class Scenario(FlightConditions):
     inject_nan_at_s: float | None = None    # test hook: one NaN navigation sample at this time
     record_every_s: float = 1.0
     max_time_s: float = 1500.0
+    # what the guidance knows of the wind: "forecast" (the known profile; today's behaviour) or
+    # "perfect" (the realized wind, gusts included, as a function of altitude: the paper's
+    # "known wind distribution"; see fly_with_perfect_wind)
+    wind_knowledge: str = "forecast"
+    single_reference: bool = False    # SCP: one plan at release, tracked to the ground (the paper's Fig. 'landing')
     replan: dict = field(default_factory=dict)            # ReplanSettings overrides
     gains: dict = field(default_factory=dict)             # ControllerGains overrides
     wind_estimator: dict = field(default_factory=dict)    # WindEstimatorSettings overrides
@@ -55,11 +61,57 @@ def scenario_from_sim_yaml(path, **overrides):
     return Scenario(**kw)
 
 
+def preview_profile(scn, record):
+    """Known mean profile + the gust a flight met, as a wind profile over altitude. record:
+    (altitude, gust east, gust north) samples (gust_recorder). The Dryden filters are driven by
+    white noise indexed by time and their parameters depend on altitude and airspeed only, so the
+    gust met at an altitude is nearly the same from one flight of a seed to the next."""
+    z, ge, gn = (np.array(c) for c in zip(*record))
+    order = np.argsort(z)
+    z, ge, gn = z[order], ge[order], gn[order]
+    keep = np.concatenate([[True], np.diff(z) > 1e-3])
+    z, ge, gn = z[keep], ge[keep], gn[keep]
+    mean = known_wind(scn, truth_wind(scn))
+    w = np.array([mean(h) for h in z])
+    top = max(float(mean.altitude_m[-1]), float(z[-1]) + 1.0)
+    w_top = mean(top)
+    return WindProfile(np.append(z, top), np.append(w[:, 0] + ge, w_top[0]), np.append(w[:, 1] + gn, w_top[1]))
+
+
+def gust_recorder(record):
+    """Observer appending (truth altitude, gust east, gust north) at every control step."""
+    def observe(t, nav, guidance, sim):
+        record.append((float(sim.truth()["position_m"][2]), *map(float, sim.wind.gust_enu[:2])))
+    return observe
+
+
+def fly_with_perfect_wind(scn: Scenario, observer=None) -> dict:
+    """wind_knowledge "perfect": a first flight records the gusts met against altitude; the
+    scenario is then flown again with the guidance knowing that realized wind (mean + gust) as
+    its wind profile, the in-flight gust estimate off (its job is what the preview does)."""
+    import dataclasses
+    record = []
+    first = run(dataclasses.replace(scn, wind_knowledge="forecast"), observer=gust_recorder(record))
+    again = dataclasses.replace(scn, wind_knowledge="forecast", replan={**scn.replan, "estimate_gust": False})
+    res = run(again, observer=observer, guidance_wind=preview_profile(scn, record))
+    res["wall_time_s"] += first["wall_time_s"]
+    return res
+
+
 def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) -> dict:
     """Fly one scenario to touchdown. observer(t, nav, guidance, sim), if given, is called at
     every control step after guidance (diagnostics such as benchmarks/miss_budget.py).
     guidance_wind replaces the wind the guidance knows (studies such as benchmarks/gust_preview.py);
     the landing heading stays the one of the scenario's known wind."""
+    if scn.wind_knowledge == "perfect" and guidance_wind is None:
+        return fly_with_perfect_wind(scn, observer)
+    if scn.wind_knowledge not in ("forecast", "perfect"):
+        raise ValueError(f"wind_knowledge must be forecast|perfect (got {scn.wind_knowledge!r})")
+    if scn.single_reference and scn.guidance == "scp":
+        # one plan for the whole descent: it must use all of it (the energy margin is left for
+        # replans to spend, and there are none)
+        import dataclasses
+        scn = dataclasses.replace(scn, replan={**scn.replan, "time_margin": 0.0})
     wall0 = time.perf_counter()
     truth = truth_wind(scn)
     wind = known_wind(scn, truth)
@@ -83,7 +135,9 @@ def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) 
             used = NavState(nav.t, np.full(3, np.nan), np.full(3, np.inf), float("nan"), nav.yaw_rate_rps)
             nan_injected = True
             flags.add("nan_nav_injected")
-        new = guidance.step(used, wind)
+        # single reference: after the first output, the guidance is not asked again
+        frozen = scn.single_reference and scn.guidance == "scp" and guidance.output is not None
+        new = None if frozen else guidance.step(used, wind)
         if getattr(new, "status", "") == "solver_failure":
             flags.add("solver_failure")
         out = guidance.output
