@@ -60,7 +60,7 @@ def test_default_campaign_file_is_the_default():
     cfg = load_campaign()
     assert load_campaign(os.path.join(CONFIG, "campaign_default.yaml")) == cfg and set(cfg) == set(data)
     for k, v in data.items():
-        assert cfg[k] == ([float(v), float(v)] if isinstance(v, (int, float)) else v), k
+        assert cfg[k] == ([float(v), float(v)] if isinstance(v, (int, float)) and not isinstance(v, bool) else v), k
     assert load_campaign(os.path.join(CONFIG, "campaign_calm.yaml")) == dict(cfg, turbulence="none")
     fe = load_campaign(os.path.join(CONFIG, "campaign_forecast_error.yaml"))
     assert fe["forecast_bias_mps"] == [1.0, 1.0] and fe["forecast_random_mps"] == [0.5, 0.5]
