@@ -3,9 +3,9 @@ import math
 
 import numpy as np
 import pytest
-from parafoil_guidance.core import DescentModel, GuidanceProblem, ProblemError, ScpGuidance, WindProfile
+from parafoil_guidance.core import GuidanceProblem, ProblemError, ScpGuidance, WindProfile
 from parafoil_guidance.core.problem import KeepOutZone
-from test_guidance_scp import check_plan
+from test_guidance_scp import check_plan, repropagate
 
 
 def problem_with(zones, x=-1500.0, y=0.0, heading=0.0, z=1000.0, wind=(0.0, 0.0)):
@@ -16,22 +16,10 @@ def problem_with(zones, x=-1500.0, y=0.0, heading=0.0, z=1000.0, wind=(0.0, 0.0)
 
 
 def reflown_path(problem, plan, samples=4000):
-    """Independent dense re-flight: RK integration of the plan's turn rates, wind and altitude ODE,
-    sampled every ~0.05 s (not only at the nodes)."""
-    from scipy.integrate import solve_ivp
-    m = DescentModel(problem.z_m, problem.airspeed_mps, problem.sink_rate_mps, problem.t0_s)
-
-    def rhs(t, s):
-        x, y, psi, z = s
-        k = min(max(np.searchsorted(plan.t, t, side="right") - 1, 0), len(plan.t) - 2)
-        w = problem.wind(z)
-        v = m.airspeed_mps(z)
-        return [v * math.cos(psi) + w[0], v * math.sin(psi) + w[1], plan.turn_rate[k], -m.sink_rate_mps(z)]
-
-    t = np.linspace(plan.t[0], plan.t[-1], samples)
-    sol = solve_ivp(rhs, (plan.t[0], plan.t[-1]), [problem.x_m, problem.y_m, problem.heading_rad, problem.z_m],
-                    t_eval=t, rtol=1e-9, atol=1e-6, max_step=0.25)
-    return sol.y[0], sol.y[1]
+    """Independent dense re-flight (test_guidance_scp.repropagate), sampled every ~0.05 s, not
+    only at the nodes."""
+    y = repropagate(problem, plan, np.linspace(plan.t[0], plan.t[-1], samples))
+    return y[0], y[1]
 
 
 def deepest_m(problem, x, y):

@@ -12,8 +12,9 @@ from scipy.integrate import solve_ivp
 PLANNER = ScpGuidance()
 
 
-def repropagate(problem, plan):
-    """Fine RK integration of heading (piecewise-constant turn rate) + wind, altitude by its ODE."""
+def repropagate(problem, plan, t_eval=None):
+    """Fine RK integration of heading (piecewise-constant turn rate) + wind, altitude by its ODE,
+    sampled at the plan's nodes (or at t_eval)."""
     m = DescentModel(problem.z_m, problem.airspeed_mps, problem.sink_rate_mps, problem.t0_s)
 
     def rhs(t, s):
@@ -24,7 +25,7 @@ def repropagate(problem, plan):
         return [v * math.cos(psi) + w[0], v * math.sin(psi) + w[1], plan.turn_rate[k], -m.sink_rate_mps(z)]
 
     sol = solve_ivp(rhs, (plan.t[0], plan.t[-1]), [problem.x_m, problem.y_m, problem.heading_rad, problem.z_m],
-                    t_eval=plan.t, rtol=1e-9, atol=1e-6, max_step=0.25)
+                    t_eval=plan.t if t_eval is None else t_eval, rtol=1e-9, atol=1e-6, max_step=0.25)
     return sol.y
 
 
