@@ -28,11 +28,12 @@ S_TURN_OFFSET_RAD = math.pi / 3.0     # S-turns weave +-60 deg about the bearing
 
 def air_displacement_required(disc):
     """r: the displacement through the air that ends the flight on the target (ENU m)."""
-    return disc.target - disc.x0 - disc.W.sum(axis=0)
+    return disc.target - (disc.x0 + disc.W.sum(axis=0))
 
 
 def excess_path_m(disc):
-    """Path length the descent gives minus the air distance to the target: > 0, height to burn."""
+    """Path length the descent gives minus the air distance to the target: > 0, height to burn;
+    < 0, no trajectory reaches the target (minus it is the reachable-set miss bound)."""
     return float(disc.vq_w.sum()) - float(np.hypot(*air_displacement_required(disc)))
 
 

@@ -32,7 +32,7 @@ from parafoil_common.core import ReferenceTrajectory, ros_time_s, wrap_pi
 from parafoil_common.core.settings import setting
 from scipy import sparse
 
-from .initial_guess import FAMILIES, guess_headings
+from .initial_guess import FAMILIES, excess_path_m, guess_headings
 from .model import GL_NODES, DescentModel
 from .problem import GuidanceProblem
 
@@ -43,8 +43,7 @@ def reachable_miss_bound_m(disc) -> float:
     """Least miss any trajectory can have: the air mass carries the vehicle by the integrated wind,
     and its own path has the length of the integrated airspeed, so the end point lies in the disc of
     that radius about the drifted start (the turn-rate bound only shrinks the set)."""
-    drift = disc.x0 + disc.W.sum(axis=0)
-    return max(0.0, float(np.hypot(*(disc.target - drift))) - float(disc.vq_w.sum()))
+    return max(0.0, -excess_path_m(disc))
 
 
 def keep_out_intrusion_m(problem, path):
@@ -818,4 +817,5 @@ class ScpGuidance:
                     converged=converged, status=status, target_x_m=problem.target_x_m,
                     target_y_m=problem.target_y_m, target_heading_rad=problem.target_heading_rad,
                     reachable_miss_lower_bound_m=reachable_miss_bound_m(disc),
-                    keep_out_intrusion_m=keep_out_intrusion_m(problem, disc.dense_path(psi, pos)))
+                    keep_out_intrusion_m=(keep_out_intrusion_m(problem, disc.dense_path(psi, pos))
+                                          if problem.keep_out else 0.0))
