@@ -190,20 +190,18 @@ def _cases_table(results, out_dir):
     (the baseline), crashes, and how many runs were flagged with a fault."""
     names = list(results)
     base = names[0]
-    rows, flat = [], {}
+    rows, flat, nan = [], {}, float("nan")
     for name in names:
-        stats = results[name][0]
-        for g, st in stats.items():
+        for g, st in results[name][0].items():
             if not isinstance(st, dict):     # (the EM/SCP ratio)
                 continue
             b = results[base][0].get(g, {})
-            nan = float("nan")
             ratio = st.get("median_miss_m", nan) / b["median_miss_m"] if b.get("median_miss_m") else nan
-            rows.append(f"| {name} | {g} | {st.get('runs', 0)} | {st.get('median_miss_m', float('nan')):.2f} | "
-                        f"{st.get('p95_miss_m', float('nan')):.2f} | {st.get('max_miss_m', float('nan')):.2f} | "
+            rows.append(f"| {name} | {g} | {st.get('runs', 0)} | {st.get('median_miss_m', nan):.2f} | "
+                        f"{st.get('p95_miss_m', nan):.2f} | {st.get('max_miss_m', nan):.2f} | "
                         f"{ratio:.2f} | {st.get('runs_with_flags', 0)} | {st.get('crashed_runs', 0)} |")
             for k in ("median_miss_m", "p95_miss_m", "max_miss_m"):
-                flat[f"{name}_{g}_{k}"] = round(st.get(k, float("nan")), 2)
+                flat[f"{name}_{g}_{k}"] = round(st.get(k, nan), 2)
             flat[f"{name}_{g}_median_over_{base}"] = round(ratio, 3)
             flat[f"{name}_{g}_crashed_runs"] = st.get("crashed_runs", 0)
             flat[f"{name}_{g}_flagged_runs"] = st.get("runs_with_flags", 0)
@@ -259,17 +257,10 @@ def _campaign(cfg, args, out_dir, name=None):
         if bar is not None:
             bar.close()
     wall = time.perf_counter() - t0
-    stats, flat, crashed = summarize(out_dir, wall)
-    if len(guidances) == 1:
-        stats = {guidances[0]: stats_of(out_dir, guidances[0])}
+    stats, flat, crashed = summarize(out_dir, wall)   # stats: one block per guidance
     print(f"montecarlo: wall {wall:.0f} s; {runs_path}, summary.json, dispersion_cdf.png, trajectories.png",
           file=sys.stderr)
     return stats, flat, crashed, interrupted
-
-
-def stats_of(out_dir, guidance):
-    with open(os.path.join(out_dir, guidance, "summary.json")) as f:
-        return json.load(f)["stats"]
 
 
 if __name__ == "__main__":
