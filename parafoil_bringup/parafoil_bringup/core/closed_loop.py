@@ -6,6 +6,7 @@ for the ROS node set. Both guidances sit behind one interface (``step(nav, wind)
 every command is checked; bad navigation samples are skipped by the guidance and held over by
 the controller.
 """
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -89,7 +90,6 @@ def fly_with_perfect_wind(scn: Scenario, observer=None) -> dict:
     """wind_knowledge "perfect": a first flight records the gusts met against altitude; the
     scenario is then flown again with the guidance knowing that realized wind (mean + gust) as
     its wind profile, the in-flight gust estimate off (its job is what the preview does)."""
-    import dataclasses
     record = []
     first = run(dataclasses.replace(scn, wind_knowledge="forecast"), observer=gust_recorder(record))
     again = dataclasses.replace(scn, wind_knowledge="forecast", replan={**scn.replan, "estimate_gust": False})
@@ -110,7 +110,6 @@ def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) 
     if scn.single_reference and scn.guidance == "scp":
         # one plan for the whole descent: it must use all of it (the energy margin is left for
         # replans to spend, and there are none)
-        import dataclasses
         scn = dataclasses.replace(scn, replan={**scn.replan, "time_margin": 0.0})
     wall0 = time.perf_counter()
     truth = truth_wind(scn)

@@ -50,8 +50,6 @@ class StampGate:
         return False
 
 
-NAV_MODES = ("init", "gnss", "dead_reckoning", "outlier_rejected")
-
 # Innovation gates of the fix, relative to the navigation sensor and the 0.1-s prediction, not to a
 # vehicle: a GNSS fix is good to ~0.3 m (1 sigma) and a sample predicted from the last one with its
 # velocity is off by well under a metre at parafoil accelerations, so 5 m is > 10 sigma of a good
@@ -107,6 +105,11 @@ class NavFilter:
         if tr > P0_TRACE:
             self._P *= P0_TRACE / tr
         self._sink = -float(vel[2])
+
+    @property
+    def last(self) -> NavState | None:
+        """The last sample handed out (measured, or predicted through an outage or an outlier)."""
+        return self._last
 
     def _predict(self, t, heading):
         """The last sample carried forward to t on the given heading."""

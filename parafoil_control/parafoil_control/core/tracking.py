@@ -218,8 +218,7 @@ class TrackingController:
         brakes: the actuators' positions (left, right), when they are measured: a brake that
         stops following its command is detected as jammed and the other one steers alone."""
         nav = self.nav_filter.update(nav)
-        if brakes is not None:          # actuator position feedback: jam detection
-            self.jam_new = self.jam.update(nav.t, (self.last.left, self.last.right), brakes)
+        self.jam_new = None if brakes is None else self.jam.update(nav.t, (self.last.left, self.last.right), brakes)
         x, y, z = nav.position_m
         if isinstance(output, HeadingCommand):
             return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, output.heading_rad,
