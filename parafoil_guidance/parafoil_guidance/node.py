@@ -204,8 +204,8 @@ class GuidanceNode(Node):
         out = self.guidance.step(sample, self.wind)
         heading_cmd = out if isinstance(out, HeadingCommand) else None
         plan = None if heading_cmd is not None else out
-        if heading_cmd is not None:
-            self.pub_heading.publish(heading_command_msg(heading_cmd, pos))
+        if heading_cmd is not None:   # shown at the state it was made from (dead-reckoned in an outage)
+            self.pub_heading.publish(heading_command_msg(heading_cmd, self.guidance.nav_filter.last.position_m))
         if plan is not None:
             self.plans += 1
             path, traj = plan_msgs(plan)
