@@ -81,3 +81,19 @@ def test_a_gnss_outage_is_flown_on_dead_reckoning_not_on_a_held_command():
     left = np.array([r[5] for r in res["trajectory"]])[during]
     assert np.ptp(left) > 0.0                     # not one held command
     assert forced and t0 + 9.9 <= forced[0] <= t0 + 10.5
+
+
+def test_a_multi_case_campaign_runs_each_case_and_compares_them(tmp_path):
+    import json
+
+    import yaml
+    from parafoil_bringup.montecarlo import main
+    camp = tmp_path / "c.yaml"
+    camp.write_text(yaml.safe_dump({"release_altitude_m": [60.0, 80.0], "release_distance_m": [50.0, 90.0],
+                                    "cases": {"base": {}, "outage": {"faults": {"gnss_outage_s": 5.0}}}}))
+    assert main(["--campaign", str(camp), "--runs", "2", "--jobs", "1", "--guidance", "scp", "--out",
+                 str(tmp_path / "out"), "--no-progress"]) == 0
+    flat = json.load(open(tmp_path / "out" / "cases.json"))
+    assert flat["base_scp_median_over_base"] == 1.0 and flat["outage_scp_flagged_runs"] == 2
+    assert flat["base_scp_flagged_runs"] == 0 and flat["outage_scp_crashed_runs"] == 0
+    assert "| outage | scp | 2 |" in (tmp_path / "out" / "cases.md").read_text()
