@@ -16,7 +16,7 @@
   <depend>std_msgs</depend>
   <depend>trajectory_msgs</depend>
 
-  <test_depend>python3-numpy</test_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

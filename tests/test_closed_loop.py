@@ -17,20 +17,21 @@ def test_runner_survives_nan_navigation_sample():
 def test_fixed_seed_landings_within_the_targets():
     """Regression guard on fixed seeds of the default campaign (the statistics: docs/results.md).
     Light turbulence, seeds 0-19: median miss within the p95 target (15 m) and median heading error
-    within the 10 deg target, no flags; one seed cannot carry a median, so seed 0 alone gets only
-    the p95 bound. Calm air without navigation noise: within 2 m (the loop itself, with the
-    4-DOF / 6-DOF mismatch, is not what limits the campaign)."""
+    within the 10 deg target, no flags. No single seed is bounded: in the 600-run campaign about a
+    third of the flights miss by more than 15 m, so a one-seed bound tests the realization, and
+    the identification manoeuvre (issue 14) gave every seed a new one. Calm air without navigation
+    noise, seeds 0-7: median within 1.5 m, none beyond the calm campaign's p95 (the loop itself,
+    with the 4-DOF / 6-DOF mismatch, is not what limits the campaign; two seeds alone, as this
+    test had, tested their release geometry)."""
     from parafoil_bringup.core.campaign import load_campaign, scenario
     runs = [run(scenario(load_campaign(), seed, "scp")) for seed in range(20)]
-    assert runs[0]["miss_m"] <= 15.0, runs[0]["miss_m"]      # the single-seed bound this test had
     assert np.median([r["miss_m"] for r in runs]) <= 15.0, [r["miss_m"] for r in runs]
     assert np.median([r["heading_error_deg"] for r in runs]) <= 10.0, [r["heading_error_deg"] for r in runs]
     assert not any(r["flags"] for r in runs)
     calm = load_campaign(overrides={"turbulence": "none", "nav_position_std_m": 0.0, "nav_velocity_std_mps": 0.0,
                                     "nav_heading_std_deg": 0.0, "nav_latency_s": 0.0})
-    for seed in (0, 1):
-        res = run(scenario(calm, seed, "scp"))
-        assert res["miss_m"] <= 2.0, (seed, res["miss_m"])
+    calm_miss = [run(scenario(calm, seed, "scp"))["miss_m"] for seed in range(8)]
+    assert np.median(calm_miss) <= 1.5 and max(calm_miss) <= 4.4, calm_miss   # 4.4 m: the calm campaign's p95
 
 
 def test_guidance_wind_override_and_observer_see_the_same_flight():
@@ -66,10 +67,11 @@ def test_single_reference_flies_one_plan_to_the_ground():
 
 def test_perfect_wind_knowledge_plans_with_the_realized_wind():
     """wind_knowledge perfect: the guidance's wind is the mean profile plus the gusts the flight
-    meets (recorded on a first flight of the seed), so the guidance's plans see the gusts: over 6
-    seeds in light turbulence the median miss falls well below the forecast's."""
+    meets (recorded on a first flight of the seed), so the guidance's plans see the gusts: over 12
+    seeds in light turbulence the median miss falls well below the forecast's (6 seeds were too
+    few: one realization moved the ratio from 0.4 to 1.0)."""
     from parafoil_bringup.core.campaign import load_campaign, scenario
-    forecast = [run(scenario(load_campaign(), s, "scp"))["miss_m"] for s in range(6)]
+    forecast = [run(scenario(load_campaign(), s, "scp"))["miss_m"] for s in range(12)]
     perfect = [run(scenario(load_campaign(overrides={"wind_knowledge": "perfect"}), s, "scp"))["miss_m"]
-               for s in range(6)]
+               for s in range(12)]
     assert np.median(perfect) < 0.7 * np.median(forecast), (perfect, forecast)

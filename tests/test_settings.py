@@ -21,12 +21,6 @@ def test_settings_fields_check_their_ranges_and_types():
     assert settings_from_dict(ReplanSettings, {"target_heading_rad": float("nan")}).target_heading_rad is None
 
 
-def test_one_final_approach_turn_rate_default():
-    from parafoil_guidance.core import GuidanceProblem, ReplanSettings
-    field = GuidanceProblem.__dataclass_fields__["final_approach_turn_rate_rps"]
-    assert field.default == ReplanSettings().final_approach_turn_rate_rps
-
-
 def test_scenario_defaults_are_the_sim_yaml_mission():
     from parafoil_bringup.core.closed_loop import Scenario, scenario_from_sim_yaml
     from parafoil_sim.core.scenario import FlightConditions

@@ -48,11 +48,12 @@ def unpredictable_displacement(seeds=1000, last_s=8.0, start_m=100.0, sink_mps=3
     """(std along, std across the mean wind, median magnitude), m: the touchdown displacement the
     gust innovation over the last `last_s` seconds causes, integral of g(t) - g(t0) exp(-(t - t0)
     / tau_s): the part of the gust a guidance that knows the present gust (and predicts the
-    estimator's decay; tau_s None = the estimator's gust_tau_s) cannot know. The plant's own
+    estimator's decay; tau_s None = the estimator's: its correlation length over the airspeed)
+    cannot know. The plant's own
     two-band Dryden field, descending at the sink rate."""
     from parafoil_guidance.core.wind_estimator import WindEstimatorSettings
     from parafoil_sim.core.environment.wind import TurbulenceSettings, WindField, power_law_profile
-    tau_s = WindEstimatorSettings().gust_tau_s if tau_s is None else tau_s
+    tau_s = WindEstimatorSettings().gust_length_m / airspeed_mps if tau_s is None else tau_s
     steady = power_law_profile(2.0, 0.0)
     dt = 0.05
     out = []

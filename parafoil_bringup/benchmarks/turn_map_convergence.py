@@ -36,7 +36,8 @@ def fly(seed, fault):
     trace = []
     try:
         scn = dataclasses.replace(scenario(load_campaign(), seed, "scp"), **fault)
-        res = closed_loop.run(scn, observer=lambda t, nav, g, sim: trace.append((t, made[-1].map.k, made[-1].map.b)))
+        res = closed_loop.run(scn, observer=lambda t, nav, g, sim: made[-1].map and trace.append(
+            (t, made[-1].map.k, made[-1].map.b)))
     finally:
         tracking.TrackingController.__init__ = orig
     return res["miss_m"], np.array(trace)

@@ -29,5 +29,6 @@ single_reference: false            # true: one SCP plan at release, tracked to t
 replan: {}                         # ReplanSettings overrides (parafoil_guidance/core/replanner.py)
 gains: {}                          # ControllerGains overrides (parafoil_control/core/tracking.py)
 wind_estimator: {}                 # WindEstimatorSettings overrides (parafoil_guidance/core/wind_estimator.py)
+em: {}                             # EmSettings overrides (parafoil_guidance/core/energy_management.py)
 faults: {}                         # faults (campaign_faults.yaml): gnss_outage_s, brake_jam, rigging_asymmetry,
                                    # turn_rate_scale, nav_outlier_rate_hz; absent = off

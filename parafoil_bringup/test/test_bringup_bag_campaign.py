@@ -72,7 +72,7 @@ def test_default_campaign_file_is_the_default():
                                      ({"nonsense": 1}, "unknown campaign keys"),
                                      ({"replan": {"period": 1.0}}, "unknown ReplanSettings fields"),
                                      ({"replan": {"nodes": 1}}, "out of range"),
-                                     ({"gains": {"k_heading": "fast"}}, "must be float"),
+                                     ({"gains": {"heading_gain_tau": "fast"}}, "must be float"),
                                      ({"wind_estimator": {"tau": 9.0}}, "unknown WindEstimatorSettings fields")])
 def test_campaign_validation(bad, msg):
     with pytest.raises(CampaignError, match=msg):
@@ -81,8 +81,8 @@ def test_campaign_validation(bad, msg):
 
 def test_scenarios_depend_on_the_seed_only_and_respect_the_ranges():
     cfg = load_campaign()
-    assert scenario(load_campaign(overrides={"wind_estimator": {"gust_tau_s": 9.0}}), 3, "scp").wind_estimator == \
-        {"gust_tau_s": 9.0}
+    assert scenario(load_campaign(overrides={"wind_estimator": {"gust_length_m": 90.0}}), 3, "scp").wind_estimator == \
+        {"gust_length_m": 90.0}
     a, b = scenario(cfg, 7, "scp"), scenario(cfg, 7, "em")
     assert (a.x_m, a.y_m, a.wind_from_rad, a.mass_factor) == (b.x_m, b.y_m, b.wind_from_rad, b.mass_factor)
     for s in range(50):

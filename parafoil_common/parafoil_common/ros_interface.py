@@ -23,6 +23,10 @@ Topics
   /parafoil/guidance/diagnostics diagnostic_msgs/DiagnosticArray  per navigation sample processed
   /parafoil/target               geometry_msgs/PointStamped   new target (x, y in map; z ignored)
   /parafoil/control/diagnostics  diagnostic_msgs/DiagnosticArray  controller mode (track / homing ...)
+  /parafoil/control/vehicle_identified std_msgs/Float64MultiArray  the identified vehicle (latched):
+                                 [turn_gain_rps, turn_bias_rps, turn_time_constant_s, speed_mps, sink_rate_mps,
+                                 identified_at_s]
+  /parafoil/control/turn_authority std_msgs/Float64MultiArray  [min, max] turn rate left after a jam (latched)
 """
 import math
 
@@ -41,6 +45,7 @@ TOPIC = {
     "brake_cmd": "/parafoil/brake_cmd",
     "brake_state": "/parafoil/brake_state",                    # actuator positions (sim -> control)
     "turn_authority": "/parafoil/control/turn_authority",      # [min, max] turn rate left after a jam
+    "vehicle_identified": "/parafoil/control/vehicle_identified",  # latched VehicleScales.as_list()
     "path": "/parafoil/guidance/path",
     "trajectory": "/parafoil/guidance/trajectory",
     "heading_cmd": "/parafoil/guidance/heading_cmd",

@@ -3,15 +3,15 @@
 parafoil_control:
   ros__parameters:
     # ControllerGains
-    k_heading: 0.8  # turn-rate command per rad of heading error (1/s) [settable in flight]
-    k_cross: 0.015  # turn-rate command per m of cross-track error (rad/s/m) [settable in flight]
-    cross_sat_m: 25.0  # cross-track error clip: larger errors are the replanner's job (m) [settable in flight]
-    max_turn_rate_rps: 0.45  # feedback turn-rate authority; the guidance plans with less (rad/s) [settable in flight]
-    k_along: 0.02  # symmetric brake per m of along-track error, ahead -> brake (1/m) [settable in flight]
-    k_along_i: 0.002  # along-track integral gain (1/m/s) [settable in flight]
+    heading_gain_tau: 0.32  # heading gain x turn lag: k_heading = this / tau; 0.32 damps the heading loop (a first-order turn lag) at ~0.9 [settable in flight]
+    cross_track_damping: 1.25  # damping ratio of the cross-track loop: k_cross = k_heading^2 / (4 zeta^2 V) [settable in flight]
+    cross_sat_radii: 1.7  # cross-track error clip, in min turn radii: larger errors are the replanner's job [settable in flight]
+    feedback_authority: 0.95  # feedback turn-rate limit, fraction of the identified turn gain; the guidance plans with less [settable in flight]
+    along_gain_radii: 0.3  # symmetric brake per min turn radius of along-track error, ahead -> brake: k_along = this / R [settable in flight]
+    along_integral_turns: 5.0  # along-track integral time in 1 / k (the time to turn 1 rad at full deflection): k_along_i = k_along k / this [settable in flight]
     ds_trim: 0.2  # nominal symmetric brake: authority both ways [settable in flight]
     ds_max: 0.6  # max symmetric brake while tracking [settable in flight]
-    flare_altitude_m: 4.0  # flare: full symmetric brake below this height (m) [settable in flight]
+    flare_time_constants: 3.3  # flare: full symmetric brake for the last this-many turn lags (mean lags of the descent (actuator and canopy response) at the identified sink rate [settable in flight]
     flare_brake: 1.0  # flare symmetric brake [settable in flight]
     # ControlNodeSettings
     target_x_m: 0.0  # target east for homing (m, map) [settable in flight]

@@ -33,6 +33,7 @@ from parafoil_common.ros_interface import (
     target_from_msg,
     to_sec,
     to_stamp,
+    wind_profile_from_msg,
 )
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -79,6 +80,9 @@ class ControlNode(Node):
         from std_msgs.msg import Float64MultiArray
         self._Float64MultiArray = Float64MultiArray
         self.pub_authority = self.create_publisher(Float64MultiArray, TOPIC["turn_authority"], latched_qos())
+        self.pub_vehicle = self.create_publisher(Float64MultiArray, TOPIC["vehicle_identified"], latched_qos())
+        self.create_subscription(Float64MultiArray, TOPIC["wind_profile"], self._on_wind, latched_qos())
+        self.wind = None                    # the known wind profile: the identification's airspeed
         self.brakes = None                  # actuator positions (left, right), when the sim/winches report them
         self.output = None                  # newest guidance output: ReferenceTrajectory | HeadingCommand
         self.output_t = None                # the time it was made for
@@ -95,6 +99,12 @@ class ControlNode(Node):
         self.stamps = StampGate()          # no command from a sample out of time order
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.01, self._sync_watchdog, clock=self._steady)
+
+    def _on_wind(self, msg):
+        try:
+            self.wind = wind_profile_from_msg(msg)
+        except ValueError as e:
+            self.get_logger().error(f"control: wind profile ignored: {e}")
 
     def _on_brake_state(self, msg):
         pos = dict(zip(msg.name, msg.position))
@@ -177,7 +187,12 @@ class ControlNode(Node):
         out_ok = out is not None and (not lost or (t - self.output_t <= self.stale_after_s and (
             isinstance(out, HeadingCommand) or t <= out.t[-1])))
         mode = ("track" if not lost else "track_last_plan") if out_ok else "homing"
-        cmd = self.ctrl.follow(sample, out if out_ok else None, self.target, brakes=self.brakes)
+        cmd = self.ctrl.follow(sample, out if out_ok else None, self.target, brakes=self.brakes, wind=self.wind)
+        if self.ctrl.identified_new:
+            v = self.ctrl.scales
+            self.pub_vehicle.publish(self._Float64MultiArray(data=v.as_list()))
+            self.get_logger().info(f"control: vehicle identified at t = {sample.t:.1f} s ({v.describe()}); derived "
+                                   f"gains: {self.ctrl.d.describe()}")
         if self.ctrl.jam_new is not None:
             lo, hi = self.ctrl.turn_authority()
             side = ("left", "right")[self.ctrl.jam_new]
@@ -187,6 +202,8 @@ class ControlNode(Node):
             self.pub_authority.publish(self._Float64MultiArray(data=[float(lo), float(hi)]))
         if cmd.mode in ("invalid_input",):
             mode = "hold_invalid_nav"
+        elif cmd.mode in ("identification", "identification_hold"):
+            mode = cmd.mode
         left, right = cmd.left, cmd.right
         if not (math.isfinite(left) and math.isfinite(right)):  # pragma: no cover - core guarantees finite
             left, right = 0.0, 0.0
@@ -214,7 +231,8 @@ class ControlNode(Node):
             self.pub_diag.publish(diagnostic_array(
                 t, "parafoil/control", 0 if mode == "track" and nav.mode == "gnss" else 1, mode,
                 {"left": left, "right": right, "turn_rate_cmd_rps": cmd.turn_rate_cmd_rps,
-                 "turn_gain_identified": self.ctrl.map.k, "turn_bias_identified_rps": self.ctrl.map.b,
+                 "turn_gain_identified": self.ctrl.map.k if self.ctrl.map else math.nan,
+                 "turn_bias_identified_rps": self.ctrl.map.b if self.ctrl.map else math.nan,
                  "cmd_mode": cmd.mode, "rejected_stamps": self.stamps.rejected, "nav_mode": nav.mode,
                  "nav_outliers": nav.outliers, "nav_dead_reckoned": nav.dead_reckoned,
                  "brake_jam": ",".join(f"{n}@{p:.3f}" for n, p in zip(("left", "right"), self.ctrl.jam.jammed)

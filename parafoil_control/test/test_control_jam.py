@@ -2,8 +2,8 @@
 import math
 
 import pytest
+from parafoil_common.core.vehicle_scales import VehicleScales
 from parafoil_control.core import JamDetector, TrackingController
-from parafoil_control.core.tracking import TurnRateMap
 
 
 def actuator(tau_s, rate_per_s):
@@ -44,7 +44,7 @@ def test_a_frozen_brake_is_found_within_the_detection_time():
 
 
 def test_after_a_jam_the_free_brake_steers_and_the_authority_is_one_sided():
-    c = TrackingController(turn_map=TurnRateMap(k_prior=0.5))
+    c = TrackingController(scales=VehicleScales(0.5, 0.0, 0.25, 7.0, 3.0))
     c.jam.jammed[1] = 0.0                     # right brake stuck fully up: no right turn left
     lo, hi = c.turn_authority()
     assert lo == pytest.approx(0.0) and hi == pytest.approx(0.5)

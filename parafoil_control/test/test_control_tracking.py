@@ -1,20 +1,23 @@
 """Tracking controllers: saturation, anti-windup, NaN safety, brake mixing."""
 import pytest
 from parafoil_common.core import ReferenceSample
+from parafoil_common.core.vehicle_scales import VehicleScales
 from parafoil_control.core import ControllerGains, TrackingController, mix_brakes
 
+SNOWFLAKE_LIKE = VehicleScales(turn_gain_rps=0.48, turn_bias_rps=0.0, turn_time_constant_s=0.25, speed_mps=6.8,
+                               sink_rate_mps=3.0)
 REF0 = ReferenceSample(0.0, 0.0, 0.0, 0.0)
 
 
 def test_controller_never_emits_nan_and_saturates_cleanly():
-    c = TrackingController(ControllerGains())
+    c = TrackingController(ControllerGains(), SNOWFLAKE_LIKE)
     cmd = c.track(0.0, 0.0, 0.0, 100.0, 0.0, 0.0, REF0)
     assert cmd.mode == "track"
     bad = c.track(0.1, float("nan"), 0.0, 100.0, 0.0, 0.0, REF0)
     assert bad.mode == "invalid_input" and (bad.left, bad.right) == (cmd.left, cmd.right)
     # a huge heading error saturates the turn-rate command and the brake
     big = c.track(0.2, 0.0, 0.0, 100.0, 0.0, 0.0, ReferenceSample(0.0, 0.0, 3.0, 5.0))
-    assert big.turn_rate_cmd_rps == c.g.max_turn_rate_rps
+    assert big.turn_rate_cmd_rps == c.d.max_turn_rate_rps
     assert 0.0 <= big.left <= 1.0 and 0.0 <= big.right <= 1.0
     # anti-windup: while the symmetric brake is saturated by a large along-track error, the
     # integrator does not grow (clamping), so the brake leaves saturation as soon as the error goes
@@ -43,7 +46,7 @@ def test_turn_map_is_unbiased_under_closed_loop_noise():
     ks, ls = [], []
     for seed in range(6):
         rng = np.random.default_rng(seed)
-        m = TurnRateMap(k_prior=0.3)
+        m = TurnRateMap(VehicleScales(0.3, 0.0, 0.25, 7.0, 3.0))   # delay 2.4 tau = 0.6 s
         da, noise, applied, pairs = 0.0, 0.0, [0.0] * 6, []     # 0.6 s roll/yaw response delay
         for i in range(6000):
             t = i * dt
@@ -69,7 +72,7 @@ def test_turn_map_does_not_depend_on_timestamp_rounding():
     import math
 
     from parafoil_control.core.tracking import TurnRateMap
-    a, b = TurnRateMap(), TurnRateMap()
+    a, b = TurnRateMap(SNOWFLAKE_LIKE), TurnRateMap(SNOWFLAKE_LIKE)
     for k in range(200):
         t = 0.1 * k
         da = 0.3 * math.sin(0.2 * t)

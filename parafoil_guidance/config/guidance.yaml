@@ -4,14 +4,14 @@ parafoil_guidance:
   ros__parameters:
     # ReplanSettings
     replan_period_s: 2.0  # replan period (s)
-    replan_deviation_m: 12.0  # replan when this far off the reference (m)
-    min_replan_altitude_m: 5.0  # below this, keep tracking the last plan (m)
-    max_turn_rate_rps: 0.25  # planning turn-rate bound; below the vehicle's authority, which leaves the controller room for feedback (rad/s)
+    replan_deviation_radii: 0.85  # replan when this far off the reference, in min turn radii (airspeed / identified turn gain)
+    min_replan_time_constants: 4.2  # below this height, in turn time constants of descent at the measured sink rate, keep tracking the last plan
+    authority_fraction: 0.5  # plans turn at most this fraction of the identified turn gain (the rest is the controller's feedback room); after a brake jam, of the authority the controller reports left
     nodes: 40  # SCP nodes N (the paper: about 40 suffice)
     warm_max_iterations: 12  # a warm replan stops after this many SCP iterations; the next replan continues from it (real-time iteration)
-    final_approach_s: 4.0  # final approach: the last this-many seconds of a plan fly at the lower turn-rate bound below, so plans line up into the wind (s)
-    final_approach_turn_rate_rps: 0.1  # turn-rate bound on the final approach (rad/s)
-    filter_tau_s: 3.0  # low-pass time constant of the measured airspeed and sink rate (s)
+    final_approach_turns: 2.0  # final approach: the last this-many 1 / k of a plan (the time to turn 1 rad at full deflection) fly at the lower turn-rate bound below, so plans line up into the wind
+    final_approach_turn_fraction: 0.2  # turn-rate bound on the final approach, fraction of the identified turn gain
+    filter_time_constants: 7.5  # low-pass time constant of the measured airspeed and sink rate, in turn time constants
     target_x_m: 0.0  # target east (m, map) [settable in flight]
     target_y_m: 0.0  # target north (m, map) [settable in flight]
     target_heading_rad: .nan  # landing heading (ENU rad); NaN = into the surface wind [settable in flight]
@@ -20,11 +20,10 @@ parafoil_guidance:
     heading_weight: 1000.0  # SCP cost per unit of ||u_N/v_N - e_f||, about per rad of final heading error (Weights.heading) [settable in flight]
     turn_accel_weight: 0.0  # SCP weight of the integrated turn acceleration; > 0 starts plans from the turn being flown (0 = the paper's cost)
     time_margin: 0.2  # energy margin: plans use this fraction less than the time left, so a headwind gust stays recoverable
-    margin_gust_reference_mps: 0.8  # estimated gust RMS at which the full margin is kept; NaN = always the full margin (m/s)
-    margin_gust_floor_mps: 0.4  # estimated gust RMS below which no margin is kept: what the estimator reports in still air (m/s)
-    time_margin_floor_s: 8.0  # no energy margin on the last this-many seconds, where a surplus can no longer be spent (s)
+    margin_gust_reference: 0.12  # estimated gust RMS, fraction of the airspeed, at which the full margin is kept; NaN = always the full margin
+    margin_gust_floor: 0.06  # estimated gust RMS, fraction of the airspeed, below which no margin is kept: what the estimator reports in still air
+    time_margin_floor_turns: 4.0  # no energy margin on the last this-many 1 / k of the descent, where a surplus can no longer be spent
     estimate_gust: true  # plan with the in-flight gust estimate, decaying over the plan, and the filter's airspeed
-    authority_fraction: 0.6  # after a brake jam, plans use this fraction of the turn authority the controller reports left (the rest is its feedback room)
     estimate_wind_bias: false  # plan with the in-flight estimate of the forecast error (the estimator's slow average), held constant over altitude
     # ScpSettings
     scp_max_iterations: 35  # SCP iteration cap (the paper: < 35)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 from parafoil_common.core import HeadingCommand, StampGate
 from parafoil_common.core.settings import SettingsError, setting
+from parafoil_common.core.vehicle_scales import VehicleScales
 from parafoil_common.ros_interface import (
     TOPIC,
     ParameterError,
@@ -53,13 +54,14 @@ class GuidanceNode(Node):
         if self.kind == "em":
             settings = declare_settings(self, EmSettings, on_change=self._on_target_param)
             self.guidance = EnergyManagementGuidance(settings)
-            describe = f"energy management (EM baseline), loiter radius {settings.loiter_radius_m} m"
+            describe = (f"energy management (EM baseline), loiter radius {settings.loiter_radius_radii} min turn "
+                        f"radii")
         else:
             settings = declare_settings(self, ReplanSettings, on_change=self._on_target_param)
             scp = declare_settings(self, ScpSettings, prefix="scp_")
             self.guidance = Replanner(settings, scp)
             describe = (f"SCP N={settings.nodes}, replan every {settings.replan_period_s} s or "
-                        f"{settings.replan_deviation_m} m off")
+                        f"{settings.replan_deviation_radii} min turn radii off")
         self.wind_wait_s = declare_settings(self, GuidanceNodeSettings).wind_wait_s
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import PointStamped, PoseStamped
@@ -73,6 +75,7 @@ class GuidanceNode(Node):
         self.create_subscription(Odometry, TOPIC["odom"], self._on_odom, reliable_qos())
         self.create_subscription(Float64MultiArray, TOPIC["wind_profile"], self._on_wind, latched_qos())
         self.create_subscription(PointStamped, TOPIC["target"], self._on_target, reliable_qos())
+        self.create_subscription(Float64MultiArray, TOPIC["vehicle_identified"], self._on_vehicle, latched_qos())
         if self.kind == "scp":
             self._init_keep_out(Float64MultiArray, Path)
             self.create_subscription(Float64MultiArray, TOPIC["turn_authority"], self._on_turn_authority,
@@ -117,6 +120,17 @@ class GuidanceNode(Node):
 
         self.add_on_set_parameters_callback(on_set)
         self.create_subscription(Float64MultiArray, TOPIC["keep_out"], self._on_keep_out, latched_qos())
+
+    def _on_vehicle(self, msg):
+        """The vehicle the control identified: the guidance derives its settings and plans."""
+        try:
+            scales = VehicleScales.from_list(msg.data)
+        except ValueError as e:
+            self.get_logger().error(f"guidance: vehicle identification ignored: {e}")
+            return
+        self.guidance.set_vehicle(scales)
+        self.get_logger().info(f"guidance: vehicle identified ({scales.describe()}); derived settings: "
+                               f"{self.guidance.describe_derived()}")
 
     def _on_turn_authority(self, msg):
         data = list(msg.data)

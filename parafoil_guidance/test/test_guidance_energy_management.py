@@ -4,12 +4,23 @@ import math
 import numpy as np
 import pytest
 from parafoil_common.core import NavState, WindProfile, landing_heading_rad, wrap_pi
+from parafoil_common.core.vehicle_scales import VehicleScales
 from parafoil_guidance.core import make_guidance
+
+# a Snowflake-class vehicle: 0.5 rad/s at full deflection, 7 m/s, 3 m/s sink
+SCALES = VehicleScales(turn_gain_rps=0.5, turn_bias_rps=0.0, turn_time_constant_s=0.25, speed_mps=7.0,
+                       sink_rate_mps=3.0)
+
+
+def em_for(scales=SCALES):
+    em = make_guidance("em")
+    em.set_vehicle(scales)
+    return em
 
 
 def fly_kinematic(wind, x=-300.0, y=200.0, z=400.0, heading=0.0, airspeed=7.0, sink=3.0, rate=0.3, dt=0.1):
     """Point mass turning at most `rate` toward the commanded heading; returns (phases, final heading, x, y)."""
-    em = make_guidance("em")
+    em = em_for()
     phases, w = [], np.array(wind(0.0))
     t = 0.0
     while z > 0.0:
@@ -41,7 +52,7 @@ def test_em_in_calm_air_lands_on_the_shared_fallback_heading():
 
 
 def test_em_ignores_a_non_finite_sample_and_dead_reckons_after_a_fix():
-    em = make_guidance("em")
+    em = em_for()
     wind = WindProfile.constant(1.0, 0.0)
     bad = NavState(0.1, np.full(3, np.nan), np.full(3, np.inf), float("nan"), 0.0)
     assert em.step(bad, wind) is None and em.output is None and em.last_error    # no fix yet: nothing to go on

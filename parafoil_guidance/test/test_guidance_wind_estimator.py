@@ -42,7 +42,7 @@ def test_non_finite_samples_are_ignored_and_planning_wind_decays():
     w = est.planning_wind(prof, z_m=300.0, sink_rate_mps=3.0)
     # now (z = 300 m): profile + gust; 100 s later (z = 0): the gust has decayed by exp(-100 / tau)
     assert w(300.0)[0] == pytest.approx(2.0 + est.gust_mps[0], abs=1e-9)
-    assert w(0.0)[0] == pytest.approx(2.0 + est.gust_mps[0] * math.exp(-100.0 / est.s.gust_tau_s), abs=1e-6)
+    assert w(0.0)[0] == pytest.approx(2.0 + est.gust_mps[0] * math.exp(-100.0 / est.gust_tau_s), abs=1e-6)
 
 
 def test_slow_bias_converges_to_a_persistent_wind_error():
@@ -53,7 +53,7 @@ def test_slow_bias_converges_to_a_persistent_wind_error():
 def test_planning_wind_holds_the_bias_and_decays_the_rest_of_the_gust():
     """Closed form: offset(z) = b + (g - b) exp(-(z0 - z) / (r tau)) on top of the profile."""
     est = fly(WindEstimator(), np.array([1.0, -0.5]), airspeed=6.0)
-    g, b, tau = est.gust_mps, est.bias_mps, est.s.gust_tau_s
+    g, b, tau = est.gust_mps, est.bias_mps, est.gust_tau_s
     profile = WindProfile(np.array([0.0, 600.0]), np.array([1.0, 2.0]), np.array([0.0, 0.0]))
     z0, sink = 300.0, 3.0
     alt = np.array([300.0, 212.5, 87.5, 0.0])   # on the 25-level grid the offset is tabulated on

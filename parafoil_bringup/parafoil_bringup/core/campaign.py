@@ -15,6 +15,7 @@ import yaml
 from parafoil_common.core.settings import SettingsError, settings_from_dict
 from parafoil_control.core import ControllerGains
 from parafoil_guidance.core import ReplanSettings
+from parafoil_guidance.core.energy_management import EmSettings
 from parafoil_guidance.core.wind_estimator import WindEstimatorSettings
 from parafoil_sim.core.vehicle import VehicleError, resolve_vehicle
 
@@ -27,7 +28,8 @@ FAULT_KEYS = ("gnss_outage_s", "brake_jam", "rigging_asymmetry", "turn_rate_scal
 FAULT_RANGES = {"gnss_outage_s": (0.0, 600.0), "brake_jam": (0.0, 1.0), "rigging_asymmetry": (-0.5, 0.5),
                 "turn_rate_scale": (0.2, 3.0), "nav_outlier_rate_hz": (0.0, 10.0)}
 MIN_FAULT_ALTITUDE_M = {"gnss_outage_s": 50.0, "brake_jam": 20.0}   # faults start anywhere above these
-_SETTINGS = {"replan": ReplanSettings, "gains": ControllerGains, "wind_estimator": WindEstimatorSettings}
+_SETTINGS = {"replan": ReplanSettings, "gains": ControllerGains, "wind_estimator": WindEstimatorSettings,
+             "em": EmSettings}
 TURBULENCE_LEVELS = ("none", "light", "moderate", "severe")
 
 
@@ -195,7 +197,7 @@ def scenario(cfg, seed, guidance):
         nav_velocity_std_mps=u("nav_velocity_std_mps"), nav_heading_std_rad=math.radians(u("nav_heading_std_deg")),
         nav_latency_s=u("nav_latency_s"), forecast_bias_mps=(b * math.cos(bias_dir), b * math.sin(bias_dir)),
         forecast_random_mps=u("forecast_random_mps"), replan=dict(cfg["replan"]), gains=dict(cfg["gains"]),
-        wind_estimator=dict(cfg["wind_estimator"]), wind_knowledge=cfg["wind_knowledge"],
+        wind_estimator=dict(cfg["wind_estimator"]), em=dict(cfg["em"]), wind_knowledge=cfg["wind_knowledge"],
         single_reference=cfg["single_reference"], **_fault_draws(cfg, seed, z0),
     )
 

@@ -51,6 +51,7 @@ class Scenario(FlightConditions):
     replan: dict = field(default_factory=dict)            # ReplanSettings overrides
     gains: dict = field(default_factory=dict)             # ControllerGains overrides
     wind_estimator: dict = field(default_factory=dict)    # WindEstimatorSettings overrides
+    em: dict = field(default_factory=dict)                # EmSettings overrides (the EM baseline)
 
 
 def scenario_from_sim_yaml(path, **overrides):
@@ -115,8 +116,8 @@ def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) 
     truth = truth_wind(scn)
     wind = known_wind(scn, truth)
     sim = build_sim(scn, truth)
-    ctrl = TrackingController(ControllerGains(**scn.gains))
-    guidance = make_guidance(scn.guidance, replan=scn.replan, wind_estimator=scn.wind_estimator)
+    ctrl = TrackingController(ControllerGains(**scn.gains))    # identifies the vehicle first
+    guidance = make_guidance(scn.guidance, replan=scn.replan, wind_estimator=scn.wind_estimator, em=scn.em)
     psi_f = guidance.landing_heading(wind)
     if guidance_wind is not None:
         wind = guidance_wind
@@ -143,7 +144,9 @@ def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) 
         if out is not received[0]:
             received = (out, None if out is None else heading_command_as_received(out)
                         if isinstance(out, HeadingCommand) else reference_as_received(out))
-        cmd = ctrl.follow(used, received[1], brakes=brake_state_as_received(sim.brakes))
+        cmd = ctrl.follow(used, received[1], brakes=brake_state_as_received(sim.brakes), wind=wind)
+        if ctrl.identified_new:            # the vehicle is known: the guidance derives its settings
+            guidance.set_vehicle(ctrl.scales)
         if ctrl.jam_new is not None:       # the controller found a jammed brake: plan with what is left
             flags.add(f"jam_detected_{('left', 'right')[ctrl.jam_new]}")
             if hasattr(guidance, "set_turn_authority"):
@@ -171,6 +174,7 @@ def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) 
         "flight_time_s": float(sim.t), "wall_time_s": time.perf_counter() - wall0,
         "scp_iterations_max": int(max((h.iterations for h in hist), default=0)),
         "solve_time_ms_median": float(np.median([h.solve_time_s for h in hist]) * 1e3) if hist else 0.0,
-        "replans": len(hist), "turn_gain_identified": ctrl.map.k,
+        "replans": len(hist), "turn_gain_identified": ctrl.map.k if ctrl.map else float("nan"),
+        "vehicle_scales": ctrl.scales.as_list() if ctrl.scales else None,
         "flags": sorted(flags), "trajectory": rec,
     }

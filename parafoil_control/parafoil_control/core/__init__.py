@@ -1,7 +1,9 @@
 """ROS-free tracking controllers."""
+from .identification import TurnIdentification
 from .tracking import (
     BrakeCommand,
     ControllerGains,
+    DerivedGains,
     JamDetector,
     TrackingController,
     TurnRateMap,
@@ -9,5 +11,5 @@ from .tracking import (
     path_errors,
 )
 
-__all__ = ["BrakeCommand", "ControllerGains", "JamDetector", "TrackingController", "TurnRateMap", "mix_brakes",
-           "path_errors"]
+__all__ = ["BrakeCommand", "ControllerGains", "DerivedGains", "JamDetector", "TrackingController",
+           "TurnIdentification", "TurnRateMap", "mix_brakes", "path_errors"]

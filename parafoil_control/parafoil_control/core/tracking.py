@@ -14,6 +14,9 @@ from dataclasses import dataclass
 
 from parafoil_common.core import HeadingCommand, NavFilter, NavState, wrap_pi
 from parafoil_common.core.settings import setting
+from parafoil_common.core.vehicle_scales import VehicleScales
+
+from .identification import TurnIdentification
 
 
 def finite(*xs):
@@ -22,21 +25,58 @@ def finite(*xs):
 
 @dataclass
 class ControllerGains:
-    k_heading: float = setting(0.8, "turn-rate command per rad of heading error (1/s)", 0.0, 10.0, in_flight=True)
-    k_cross: float = setting(0.015, "turn-rate command per m of cross-track error (rad/s/m)", 0.0, 1.0,
-                             in_flight=True)
-    cross_sat_m: float = setting(25.0, "cross-track error clip: larger errors are the replanner's job (m)",
-                                 0.1, 1000.0, in_flight=True)
-    max_turn_rate_rps: float = setting(0.45, "feedback turn-rate authority; the guidance plans with less (rad/s)",
-                                       0.01, 3.0, in_flight=True)
-    k_along: float = setting(0.02, "symmetric brake per m of along-track error, ahead -> brake (1/m)", 0.0, 1.0,
-                             in_flight=True)
-    k_along_i: float = setting(0.002, "along-track integral gain (1/m/s)", 0.0, 1.0, in_flight=True)
+    """The control law's settings, stated relative to the identified vehicle (VehicleScales): turn
+    time constant tau, turn gain k (the full-deflection turn rate), speed V and sink rate during the
+    identification, minimum turn radius R = V / k. ``derive`` turns them into the gains flown; the
+    numbers follow from the loop shapes below, so one set of defaults flies any parafoil."""
+
+    heading_gain_tau: float = setting(0.32, "heading gain x turn lag: k_heading = this / tau; 0.32 damps the "
+                                           "heading loop (a first-order turn lag) at ~0.9", 0.0, 5.0,
+                                      in_flight=True)
+    cross_track_damping: float = setting(1.25, "damping ratio of the cross-track loop: k_cross = k_heading^2 / "
+                                              "(4 zeta^2 V)", 0.1, 10.0, in_flight=True)
+    cross_sat_radii: float = setting(1.7, "cross-track error clip, in min turn radii: larger errors are the "
+                                          "replanner's job", 0.01, 100.0, in_flight=True)
+    feedback_authority: float = setting(0.95, "feedback turn-rate limit, fraction of the identified turn gain; "
+                                             "the guidance plans with less", 0.05, 1.5, in_flight=True)
+    along_gain_radii: float = setting(0.3, "symmetric brake per min turn radius of along-track error, ahead -> "
+                                           "brake: k_along = this / R", 0.0, 100.0, in_flight=True)
+    along_integral_turns: float = setting(5.0, "along-track integral time in 1 / k (the time to turn 1 rad at "
+                                               "full deflection): k_along_i = k_along k / this", 0.1, 1000.0,
+                                          in_flight=True)
     ds_trim: float = setting(0.2, "nominal symmetric brake: authority both ways", 0.0, 1.0, in_flight=True)
     ds_max: float = setting(0.6, "max symmetric brake while tracking", 0.0, 1.0, in_flight=True)
-    flare_altitude_m: float = setting(4.0, "flare: full symmetric brake below this height (m)", 0.0, 100.0,
-                                      in_flight=True)
+    flare_time_constants: float = setting(3.3, "flare: full symmetric brake for the last this-many turn lags of "
+                                               "the descent (the actuator and canopy response) at the identified "
+                                               "sink rate", 0.0, 100.0, in_flight=True)
     flare_brake: float = setting(1.0, "flare symmetric brake", 0.0, 1.0, in_flight=True)
+
+    def derive(self, v: VehicleScales) -> "DerivedGains":
+        k_heading = self.heading_gain_tau / v.turn_time_constant_s
+        k_along = self.along_gain_radii / v.turn_radius_m
+        return DerivedGains(
+            k_heading=k_heading, k_cross=k_heading ** 2 / (4.0 * self.cross_track_damping ** 2 * v.speed_mps),
+            cross_sat_m=self.cross_sat_radii * v.turn_radius_m, max_turn_rate_rps=self.feedback_authority *
+            v.turn_gain_rps, k_along=k_along, k_along_i=k_along * v.turn_gain_rps / self.along_integral_turns,
+            flare_altitude_m=self.flare_time_constants * v.turn_time_constant_s * v.sink_rate_mps)
+
+
+@dataclass(frozen=True)
+class DerivedGains:
+    """The gains flown, from ControllerGains.derive (SI units)."""
+
+    k_heading: float            # turn-rate command per rad of heading error (1/s)
+    k_cross: float              # turn-rate command per m of cross-track error (rad/s/m)
+    cross_sat_m: float          # cross-track error clip (m)
+    max_turn_rate_rps: float    # feedback turn-rate limit (rad/s)
+    k_along: float              # symmetric brake per m of along-track error (1/m)
+    k_along_i: float            # along-track integral gain (1/m/s)
+    flare_altitude_m: float     # full symmetric brake below this height (m)
+
+    def describe(self) -> str:
+        return (f"k_heading {self.k_heading:.3f} 1/s, k_cross {self.k_cross:.5f} rad/s/m, cross clip "
+                f"{self.cross_sat_m:.1f} m, feedback limit {self.max_turn_rate_rps:.3f} rad/s, k_along "
+                f"{self.k_along:.4f} 1/m, k_along_i {self.k_along_i:.5f} 1/m/s, flare {self.flare_altitude_m:.1f} m")
 
 
 @dataclass
@@ -71,23 +111,32 @@ def path_errors(x, y, x_ref, y_ref, heading_ref):
 class TurnRateMap:
     """psi_dot = -k da + b; k (rad/s per unit brake) and the trim turn rate b identified online.
 
-    Instrumental-variable RLS: in closed loop the feedback makes da correlated with the
-    gust-driven yaw rate, and plain least squares then drives k towards zero (measured: k fell from
-    0.3 to the 0.05 clamp under light turbulence, true 0.53, and the brakes went bang-bang).
-    The instrument is the planned turn rate (the feedforward): it excites the turns but does not
-    depend on the gusts, so E[instrument x residual] = 0 and the estimate is unbiased. Updates
-    only while the plan asks for a turn; both signals are delayed by the roll/yaw response time.
+    Instrumental-variable RLS, started from the identification manoeuvre's fit. In closed loop
+    the feedback makes da correlated with the gust-driven yaw rate, and plain least squares then
+    drives k towards zero (measured: k fell from 0.3 to the 0.05 clamp under light turbulence,
+    true 0.53, and the brakes went bang-bang). The instrument is the planned turn rate (the
+    feedforward): it excites the turns but does not depend on the gusts, so E[instrument x
+    residual] = 0 and the estimate is unbiased. Updates only while the plan asks for a turn;
+    both signals are delayed by the roll/yaw response time.
     """
 
-    def __init__(self, k_prior=0.3, forgetting=0.998, delay_s=0.6, k_min=0.1, k_max=3.0, min_excitation_rps=0.03):
-        self.k = k_prior
-        self.b = 0.0
-        self._theta = [k_prior, 0.0]
-        self._P = [[0.1, 0.0], [0.0, 0.001]]
+    DELAY_TIME_CONSTANTS = 1.5     # both signals are compared this many turn lags late
+    K_RANGE = (0.25, 4.0)          # k stays within these multiples of the identified gain
+    B_LIMIT = 0.2                  # |b| within this fraction of the identified gain
+    MIN_EXCITATION = 0.06          # the plan asks for at least this fraction of the gain: a deliberate turn
+
+    def __init__(self, scales: VehicleScales, forgetting=0.998):
+        """Starts from the identification manoeuvre's k and b (its uncertainty: half of k for the
+        gain, 5 % of k for the bias); every bound is relative to that gain."""
+        k0 = scales.turn_gain_rps
+        self.k, self.b = k0, scales.turn_bias_rps
+        self._theta = [self.k, self.b]
+        self._P = [[(0.5 * k0) ** 2, 0.0], [0.0, (0.05 * k0) ** 2]]
         self.lam = forgetting
-        self.delay_s = delay_s
-        self.k_min, self.k_max = k_min, k_max
-        self.min_excitation = min_excitation_rps
+        self.delay_s = self.DELAY_TIME_CONSTANTS * scales.turn_time_constant_s
+        self.k_min, self.k_max = self.K_RANGE[0] * k0, self.K_RANGE[1] * k0
+        self.b_max = self.B_LIMIT * k0
+        self.min_excitation = self.MIN_EXCITATION * k0
         self._hist = []  # (t, da, instrument)
 
     def brake_for(self, turn_rate_rps):
@@ -116,7 +165,7 @@ class TurnRateMap:
         phiP = (phi[0] * P[0][0] + phi[1] * P[1][0], phi[0] * P[0][1] + phi[1] * P[1][1])
         self._P = [[(P[i][j] - K[i] * phiP[j]) / self.lam for j in range(2)] for i in range(2)]
         th[0] = min(max(th[0], self.k_min), self.k_max)
-        th[1] = min(max(th[1], -0.1), 0.1)
+        th[1] = min(max(th[1], -self.b_max), self.b_max)
         self._theta = th
         self.k, self.b = th
 
@@ -173,15 +222,34 @@ class JamDetector:
 class TrackingController:
     """Lateral + longitudinal tracking of a time-indexed reference, with flare and fallbacks."""
 
-    def __init__(self, gains: ControllerGains | None = None, turn_map: TurnRateMap | None = None):
+    def __init__(self, gains: ControllerGains | None = None, scales: VehicleScales | None = None):
+        """scales: the vehicle, when it is known; None: the first samples fly the identification
+        manoeuvre (TurnIdentification) and the gains are derived from what it measured."""
         self.g = gains or ControllerGains()
-        self.map = turn_map or TurnRateMap()
+        self.identification = None if scales is not None else TurnIdentification()
+        self.scales = None
+        self.map = None
         self.nav_filter = NavFilter()     # dead reckoning through GNSS outages, outlier gate
         self.jam = JamDetector()
         self.jam_new = None               # the side that jammed on the last sample (None: no news)
+        self.identified_new = False       # the identification ended on the last sample
+        self._jam_pending = None          # a jam found during the identification
+        self._hold_heading = None         # after the identification, until the first guidance output
         self.i_along = 0.0
         self.last = BrakeCommand(0.0, 0.0, 0.0, 0.0, 0.0, "init")
         self._t_prev = None
+        if scales is not None:
+            self.set_scales(scales)
+
+    def set_scales(self, scales: VehicleScales):
+        """The vehicle the gains are derived from; the turn map starts from its gain and bias."""
+        self.scales = scales
+        self.map = TurnRateMap(scales)
+
+    @property
+    def d(self) -> DerivedGains:
+        """The gains flown now (ControllerGains may change in flight, so derived at each use)."""
+        return self.g.derive(self.scales)
 
     def turn_authority(self):
         """(min, max) turn rate (rad/s, + left) the brakes can still give, by the identified map:
@@ -191,8 +259,8 @@ class TrackingController:
         return min(rates), max(rates)
 
     def _finish(self, t, sym, turn_rate_cmd, mode):
-        g = self.g
-        turn_rate_cmd = min(max(turn_rate_cmd, -g.max_turn_rate_rps), g.max_turn_rate_rps)
+        lim = self.d.max_turn_rate_rps
+        turn_rate_cmd = min(max(turn_rate_cmd, -lim), lim)
         asym = min(max(self.map.brake_for(turn_rate_cmd), -1.0), 1.0)
         if self.jam.any:
             left, right = self._mix_jammed(sym, asym)
@@ -211,15 +279,32 @@ class TrackingController:
             return jl, min(max(jl + asym, 0.0), 1.0)
         return min(max(jr - asym, 0.0), 1.0), jr
 
-    def follow(self, nav: NavState, output, target_xy=(0.0, 0.0), brakes=None):
+    def follow(self, nav: NavState, output, target_xy=(0.0, 0.0), brakes=None, wind=None):
         """Brake command for a guidance output: a reference trajectory is tracked, a HeadingCommand
         is held, None (no usable guidance) homes on the target. The sample goes through the
         navigation filter first: through a GNSS outage the controller flies on dead reckoning.
         brakes: the actuators' positions (left, right), when they are measured: a brake that
-        stops following its command is detected as jammed and the other one steers alone."""
+        stops following its command is detected as jammed and the other one steers alone.
+        wind: the known wind profile w(z) -> (east, north), for the airspeed the identification
+        reports (without one, the ground speed)."""
         nav = self.nav_filter.update(nav)
         self.jam_new = None if brakes is None else self.jam.update(nav.t, (self.last.left, self.last.right), brakes)
+        self.identified_new = False
+        if self.scales is None:
+            cmd = self._identify(nav, wind)
+            if self.jam_new is not None or not self.identified_new:
+                self._jam_pending = self.jam_new if self.jam_new is not None else self._jam_pending
+                self.jam_new = None      # reported once there is a turn map to say what is left
+            else:
+                self.jam_new, self._jam_pending = self._jam_pending, None
+            return cmd
         x, y, z = nav.position_m
+        if output is None and self._hold_heading is not None:
+            # straight flight on the heading the manoeuvre ended on, while the guidance measures the
+            # glide it will plan with (homing would turn, and a turn raises the sink)
+            return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, self._hold_heading,
+                                      mode="identification_hold")
+        self._hold_heading = None
         if isinstance(output, HeadingCommand):
             return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, output.heading_rad,
                                       mode=output.phase)
@@ -228,9 +313,23 @@ class TrackingController:
         bearing = math.atan2(target_xy[1] - y, target_xy[0] - x) if finite(x, y) else nav.heading_rad
         return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, bearing, mode="homing")
 
+    def _identify(self, nav: NavState, wind=None):
+        """One sample of the identification manoeuvre (guidance outputs wait until it is over)."""
+        v = nav.velocity_mps
+        w = (0.0, 0.0) if wind is None or not finite(float(nav.position_m[2])) else wind(nav.position_m[2])
+        da = self.identification.command(nav.t, nav.yaw_rate_rps, math.hypot(v[0] - w[0], v[1] - w[1]), -v[2])
+        if da is None:
+            self.set_scales(self.identification.result)
+            self.identified_new = True
+            self._hold_heading = nav.heading_rad if finite(nav.heading_rad) else 0.0
+            da = 0.0
+        left, right = mix_brakes(self.g.ds_trim, da)
+        self.last = BrakeCommand(left, right, right - left, 0.5 * (left + right), 0.0, "identification")
+        return self.last
+
     def track(self, t, x, y, z, heading, yaw_rate, ref):
         """ref: ReferenceSample (x, y, heading, turn-rate feedforward) at time t. Returns BrakeCommand."""
-        g = self.g
+        g, d = self.g, self.d
         if not finite(t, x, y, z, heading, yaw_rate) or ref is None or not finite(*ref):
             return self.hold("invalid_input")
         self.map.update(t, self.last.asym, yaw_rate, ref.turn_rate_rps)
@@ -238,27 +337,28 @@ class TrackingController:
         self._t_prev = t
         x_ref, y_ref, h_ref, ff = ref
         along, cross = path_errors(x, y, x_ref, y_ref, h_ref)
-        cross = min(max(cross, -g.cross_sat_m), g.cross_sat_m)
+        cross = min(max(cross, -d.cross_sat_m), d.cross_sat_m)
         # C1: right of the path (cross < 0) -> turn left (positive rate)
-        rate = ff + g.k_heading * wrap_pi(h_ref - heading) - g.k_cross * cross
+        rate = ff + d.k_heading * wrap_pi(h_ref - heading) - d.k_cross * cross
         # C2: ahead (along > 0) -> more symmetric brake; integral with clamping anti-windup
-        sym_unsat = g.ds_trim + g.k_along * along + g.k_along_i * self.i_along
+        sym_unsat = g.ds_trim + d.k_along * along + d.k_along_i * self.i_along
         sym = min(max(sym_unsat, 0.0), g.ds_max)
         if sym == sym_unsat or (sym_unsat > g.ds_max) != (along > 0):
             self.i_along += along * dt
-        if z < g.flare_altitude_m:
+        if z < d.flare_altitude_m:
             return self._finish(t, g.flare_brake, rate, "flare")
         return self._finish(t, sym, rate, "track")
 
     def steer_heading(self, t, z, heading, yaw_rate, heading_des, ff=0.0, mode="heading"):
         """Heading hold (baseline guidance, homing fallback)."""
-        g = self.g
+        g, d = self.g, self.d
         if not finite(t, z, heading, yaw_rate, heading_des, ff):
             return self.hold("invalid_input")
         self.map.update(t, self.last.asym, yaw_rate)
-        rate = ff + g.k_heading * wrap_pi(heading_des - heading)
-        sym = g.flare_brake if z < g.flare_altitude_m else g.ds_trim
-        return self._finish(t, sym, rate, "flare" if z < g.flare_altitude_m else mode)
+        rate = ff + d.k_heading * wrap_pi(heading_des - heading)
+        flare = z < d.flare_altitude_m
+        sym = g.flare_brake if flare else g.ds_trim
+        return self._finish(t, sym, rate, "flare" if flare else mode)
 
     def hold(self, mode):
         """Bad input: keep the last finite command (never emit NaN)."""

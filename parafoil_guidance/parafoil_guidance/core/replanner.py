@@ -8,9 +8,10 @@ import numpy as np
 from parafoil_common.core import NavFilter, NavState, landing_heading_rad
 from parafoil_common.core.settings import setting
 from parafoil_common.core.timebase import TIME_TOLERANCE_S
+from parafoil_common.core.vehicle_scales import VehicleScales
 
 from .model import DescentModel
-from .problem import FINAL_APPROACH_TURN_RATE_RPS, GuidanceProblem, ProblemError, Weights
+from .problem import GuidanceProblem, ProblemError, Weights
 from .scp import Plan, ScpGuidance, ScpSettings
 from .wind_estimator import WindEstimator, WindEstimatorSettings
 
@@ -20,19 +21,23 @@ class ReplanSettings:
     """In-flight replanning. The measured effect of each choice is in docs/results.md."""
 
     replan_period_s: float = setting(2.0, "replan period (s)", 0.1, 60.0)
-    replan_deviation_m: float = setting(12.0, "replan when this far off the reference (m)", 0.5, 500.0)
-    min_replan_altitude_m: float = setting(5.0, "below this, keep tracking the last plan (m)", 0.0, 500.0)
-    max_turn_rate_rps: float = setting(0.25, "planning turn-rate bound; below the vehicle's authority, which "
-                                             "leaves the controller room for feedback (rad/s)", 0.01, 2.0)
+    replan_deviation_radii: float = setting(0.85, "replan when this far off the reference, in min turn radii "
+                                                  "(airspeed / identified turn gain)", 0.01, 100.0)
+    min_replan_time_constants: float = setting(4.2, "below this height, in turn time constants of descent at the "
+                                                    "measured sink rate, keep tracking the last plan", 0.0, 1000.0)
+    authority_fraction: float = setting(0.5, "plans turn at most this fraction of the identified turn gain (the "
+                                             "rest is the controller's feedback room); after a brake jam, of the "
+                                             "authority the controller reports left", 0.05, 1.0)
     nodes: int = setting(40, "SCP nodes N (the paper: about 40 suffice)", 3, 200)
     warm_max_iterations: int = setting(12, "a warm replan stops after this many SCP iterations; the next replan "
                                            "continues from it (real-time iteration)", 1, 200)
-    final_approach_s: float = setting(4.0, "final approach: the last this-many seconds of a plan fly at the lower "
-                                           "turn-rate bound below, so plans line up into the wind (s)", 0.0, 120.0)
-    final_approach_turn_rate_rps: float = setting(FINAL_APPROACH_TURN_RATE_RPS, "turn-rate bound on the final "
-                                                  "approach (rad/s)", 0.001, 2.0)
-    filter_tau_s: float = setting(3.0, "low-pass time constant of the measured airspeed and sink rate (s)",
-                                  0.01, 60.0)
+    final_approach_turns: float = setting(2.0, "final approach: the last this-many 1 / k of a plan (the time to "
+                                               "turn 1 rad at full deflection) fly at the lower turn-rate bound "
+                                               "below, so plans line up into the wind", 0.0, 100.0)
+    final_approach_turn_fraction: float = setting(0.2, "turn-rate bound on the final approach, fraction of the "
+                                                       "identified turn gain", 0.001, 1.0)
+    filter_time_constants: float = setting(7.5, "low-pass time constant of the measured airspeed and sink rate, "
+                                                 "in turn time constants", 0.01, 1000.0)
     target_x_m: float = setting(0.0, "target east (m, map)", -1e5, 1e5, in_flight=True)
     target_y_m: float = setting(0.0, "target north (m, map)", -1e5, 1e5, in_flight=True)
     target_heading_rad: float | None = setting(None, "landing heading (ENU rad); NaN = into the surface wind",
@@ -46,17 +51,15 @@ class ReplanSettings:
                                             "from the turn being flown (0 = the paper's cost)", 0.0, 1e7)
     time_margin: float = setting(0.2, "energy margin: plans use this fraction less than the time left, so a "
                                       "headwind gust stays recoverable", 0.0, 0.6)
-    margin_gust_reference_mps: float | None = setting(0.8, "estimated gust RMS at which the full margin is "
-                                                           "kept; NaN = always the full margin (m/s)",
-                                                      none_as_nan=True, low=0.01, high=20.0)
-    margin_gust_floor_mps: float = setting(0.4, "estimated gust RMS below which no margin is kept: what the "
-                                                "estimator reports in still air (m/s)", 0.0, 10.0)
-    time_margin_floor_s: float = setting(8.0, "no energy margin on the last this-many seconds, where a surplus "
-                                              "can no longer be spent (s)", 0.0, 600.0)
+    margin_gust_reference: float | None = setting(0.12, "estimated gust RMS, fraction of the airspeed, at which the "
+                                                        "full margin is kept; NaN = always the full margin",
+                                                  none_as_nan=True, low=0.001, high=5.0)
+    margin_gust_floor: float = setting(0.06, "estimated gust RMS, fraction of the airspeed, below which no margin "
+                                             "is kept: what the estimator reports in still air", 0.0, 5.0)
+    time_margin_floor_turns: float = setting(4.0, "no energy margin on the last this-many 1 / k of the descent, "
+                                                  "where a surplus can no longer be spent", 0.0, 1000.0)
     estimate_gust: bool = setting(True, "plan with the in-flight gust estimate, decaying over the plan, and the "
                                         "filter's airspeed")
-    authority_fraction: float = setting(0.6, "after a brake jam, plans use this fraction of the turn authority "
-                                             "the controller reports left (the rest is its feedback room)", 0.1, 1.0)
     estimate_wind_bias: bool = setting(False, "plan with the in-flight estimate of the forecast error (the "
                                               "estimator's slow average), held constant over altitude")
 
@@ -88,13 +91,48 @@ class Replanner:
         self.keep_out: tuple = ()          # KeepOutZone, ...: every plan keeps out of them
         self.nav_filter = NavFilter()      # GNSS outages and outliers: no plan from a sample that is not a fix
         self.turn_bounds = None            # (min, max) turn rate after a jam (set_turn_authority); None: symmetric
+        self.scales: VehicleScales | None = None   # the identified vehicle (set_vehicle): no plan before it
+        self._n_filter = 0
+
+    def set_vehicle(self, scales: VehicleScales):
+        """The vehicle the control identified: every vehicle-relative setting is derived from it and
+        the airspeed and sink rate measured here. The airspeed and sink filter restarts (the
+        manoeuvre's turns raised the sink) and, right after the manoeuvre, the first plan waits
+        one filter time constant of straight flight; a guidance started later plans at once."""
+        self.scales = scales
+        self.t_last = -math.inf
+        self.t_filter, self._n_filter, self.airspeed, self.sink = None, 0, None, None
+
+    @property
+    def max_turn_rate_rps(self):
+        """Planning turn-rate bound: authority_fraction of the identified turn gain (rad/s)."""
+        return self.s.authority_fraction * self.scales.turn_gain_rps
+
+    def derived(self) -> dict:
+        """The settings flown, in SI units, from the identified vehicle and the filtered airspeed."""
+        k, tau = self.scales.turn_gain_rps, self.scales.turn_time_constant_s
+        air = self.airspeed if self.airspeed is not None else self.scales.speed_mps
+        sink = self.sink if self.sink is not None else self.scales.sink_rate_mps
+        return {"max_turn_rate_rps": self.max_turn_rate_rps,
+                "replan_deviation_m": self.s.replan_deviation_radii * air / k,
+                "min_replan_altitude_m": self.s.min_replan_time_constants * tau * sink,
+                "final_approach_s": self.s.final_approach_turns / k,
+                "final_approach_turn_rate_rps": self.s.final_approach_turn_fraction * k,
+                "filter_tau_s": self.s.filter_time_constants * tau,
+                "margin_gust_reference_mps": None if self.s.margin_gust_reference is None
+                else self.s.margin_gust_reference * air,
+                "margin_gust_floor_mps": self.s.margin_gust_floor * air,
+                "time_margin_floor_s": self.s.time_margin_floor_turns / k}
+
+    def describe_derived(self) -> str:
+        return ", ".join(f"{n} {v:.4g}" if v is not None else f"{n} none" for n, v in self.derived().items())
 
     def set_turn_authority(self, min_rps, max_rps):
         """The turn rates the brakes can still give (rad/s, + left; after a jam, from the controller):
         plans keep authority_fraction of each side, within max_turn_rate_rps, and replan now. A
         side with no authority left keeps a sliver (0.002 rad/s): the plan can fly straight. The
         energy margin goes: it is spent by symmetric braking, which a jammed brake no longer allows."""
-        f, cap, sliver = self.s.authority_fraction, self.s.max_turn_rate_rps, 0.002
+        f, cap, sliver = self.s.authority_fraction, self.max_turn_rate_rps, 0.002
         self.turn_bounds = (max(-cap, min(f * min_rps, -sliver)), min(cap, max(f * max_rps, sliver)))
         self.t_last = -math.inf
 
@@ -131,10 +169,15 @@ class Replanner:
                            force=self.nav_filter.fix_returned)
 
     def _filter(self, t, airspeed, sink):
+        """Low-pass of the measured airspeed and sink rate; until the vehicle is identified (its
+        time constant unknown), the running mean of the samples so far."""
+        self._n_filter += 1
         if self.t_filter is None:
             self.airspeed, self.sink = airspeed, sink
         else:
-            a = 1.0 - math.exp(-max(t - self.t_filter, 0.0) / self.s.filter_tau_s)
+            a = 1.0 / self._n_filter if self.scales is None else \
+                1.0 - math.exp(-max(t - self.t_filter, 0.0) / (self.s.filter_time_constants *
+                                                               self.scales.turn_time_constant_s))
             self.airspeed += a * (airspeed - self.airspeed)
             self.sink += a * (sink - self.sink)
         self.t_filter = t
@@ -146,14 +189,14 @@ class Replanner:
         return self.wind_estimator.planning_wind(wind, z, self.sink, gust=self.s.estimate_gust,
                                                  bias=self.s.estimate_wind_bias)
 
-    def _planning_sink(self, z):
-        m, t_floor = self.s.time_margin, self.s.time_margin_floor_s
+    def _planning_sink(self, z, d):
+        m, t_floor = self.s.time_margin, d["time_margin_floor_s"]
         if self.turn_bounds is not None:
             m = 0.0   # after a jam the symmetric brake cannot burn a surplus: plan with the time there is
-        if self.s.margin_gust_reference_mps:
-            lo = self.s.margin_gust_floor_mps
+        if d["margin_gust_reference_mps"]:
+            lo = d["margin_gust_floor_mps"]
             m *= min(1.0, max(0.0, (self.wind_estimator.gust_rms_mps - lo) /
-                                   max(self.s.margin_gust_reference_mps - lo, 1e-6)))
+                                   max(d["margin_gust_reference_mps"] - lo, 1e-6)))
         if m <= 0.0:
             return self.sink
         t_rem = float(DescentModel(z, 1.0, self.sink).time_at_altitude_s(0.0))
@@ -177,28 +220,36 @@ class Replanner:
             air = self.wind_estimator.airspeed_mps
         if air > 0.5 and sink > 0.1:
             self._filter(t, air, sink)
-        if self.airspeed is None or z < self.s.min_replan_altitude_m:
+        if self.scales is None:
+            self.last_error = "waiting for the vehicle identification"
+            return None
+        d = self.derived()
+        settled_at = self.scales.identified_at_s + d["filter_tau_s"]
+        if self.plan is None and t < settled_at - TIME_TOLERANCE_S:      # False for a NaN stamp
+            self.last_error = "measuring the glide after the identification"
+            return None
+        if self.airspeed is None or z < d["min_replan_altitude_m"]:
             return None
         due = t - self.t_last >= self.s.replan_period_s - TIME_TOLERANCE_S
         if self.plan is not None and not due and not force:
             ref = self.plan.sample(t)
             xr, yr = ref.x_m, ref.y_m
-            if math.hypot(x - xr, y - yr) < self.s.replan_deviation_m:
+            if math.hypot(x - xr, y - yr) < d["replan_deviation_m"]:
                 return None
-        max_rate = self.s.max_turn_rate_rps if self.turn_bounds is None else self.turn_bounds[1]
+        max_rate = d["max_turn_rate_rps"] if self.turn_bounds is None else self.turn_bounds[1]
         try:
             problem = GuidanceProblem(
                 x_m=x, y_m=y, z_m=z, heading_rad=float(heading), target_x_m=self.s.target_x_m,
                 target_y_m=self.s.target_y_m, target_heading_rad=self.landing_heading(wind),
-                airspeed_mps=self.airspeed, sink_rate_mps=self._planning_sink(z),
+                airspeed_mps=self.airspeed, sink_rate_mps=self._planning_sink(z, d),
                 max_turn_rate_rps=max_rate,
                 min_turn_rate_rps=None if self.turn_bounds is None else self.turn_bounds[0],
                 wind=self.planning_wind(wind, z),
                 weights=Weights(miss=self.s.miss_weight, heading=self.s.heading_weight,
                                 turn_accel=self.s.turn_accel_weight),
                 turn_rate_rps=self.plan.sample(t).turn_rate_rps if self.plan is not None else None,
-                nodes=self.s.nodes, t0_s=float(t), final_approach_s=self.s.final_approach_s,
-                final_approach_turn_rate_rps=min(self.s.final_approach_turn_rate_rps, max_rate), keep_out=self.keep_out)
+                nodes=self.s.nodes, t0_s=float(t), final_approach_s=d["final_approach_s"],
+                final_approach_turn_rate_rps=min(d["final_approach_turn_rate_rps"], max_rate), keep_out=self.keep_out)
         except ProblemError as e:
             self.last_error = f"problem rejected: {e}"
             return None

@@ -30,15 +30,17 @@ from parafoil_common.core.timebase import TIME_TOLERANCE_S
 
 @dataclass
 class WindEstimatorSettings:
-    gust_tau_s: float = setting(25.0, "gust correlation time: Dryden L_u / V near the ground, ~200 m / 7 m/s "
-                                      "(MIL-F-8785C) (s)", 0.1, 600.0)
+    gust_length_m: float = setting(175.0, "gust correlation length: the correlation time is this over the "
+                                          "estimated airspeed (Dryden L_u ~ 100-250 m below 100 m, MIL-F-8785C) "
+                                          "(m)", 1.0, 5000.0)
     gust_sigma_mps: float = setting(1.2, "gust prior std: light turbulence sigma_u at 50 m (MIL-F-8785C worked "
                                          "value) (m/s)", 0.01, 20.0)
-    airspeed_walk_mps_per_sqrt_s: float = setting(0.02, "airspeed random walk: slow change with density and brake "
-                                                        "trim (m/s/sqrt(s))", 0.0, 10.0)
-    measurement_std_mps: float = setting(0.35, "velocity residual std: sideslip, crab in turns, GNSS noise (m/s)",
-                                         0.001, 20.0)
-    airspeed_prior_std_mps: float = setting(1.0, "airspeed prior std (m/s)", 0.001, 50.0)
+    airspeed_walk_per_sqrt_s: float = setting(0.003, "airspeed random walk, fraction of the airspeed: slow change "
+                                                     "with density and brake trim (1/sqrt(s))", 0.0, 1.0)
+    measurement_std: float = setting(0.05, "velocity residual std, fraction of the airspeed: sideslip, crab in "
+                                           "turns, GNSS noise", 0.0001, 2.0)
+    airspeed_prior_std: float = setting(0.15, "airspeed prior std, fraction of the first airspeed guess",
+                                        0.0001, 5.0)
     max_gust_mps: float = setting(5.0, "clamp of the gust estimate: a larger 'gust' is a fault, not wind (m/s)",
                                   0.0, 100.0)
     update_period_s: float = setting(1.0, "samples are averaged over this window, then one update (s)", 0.0, 60.0)
@@ -74,6 +76,11 @@ class WindEstimator:
         return math.sqrt(self._ms)
 
     @property
+    def gust_tau_s(self):
+        """Gust correlation time: the correlation length over the airspeed estimate (s)."""
+        return self.s.gust_length_m / max(self.airspeed_mps or 0.5, 0.5)
+
+    @property
     def airspeed_mps(self):
         return None if self.x is None else float(self.x[0])
 
@@ -101,21 +108,22 @@ class WindEstimator:
         s = self.s
         if self.x is None:
             self.x = np.array([float(airspeed_guess_mps), 0.0, 0.0])
-            self.P = np.diag([s.airspeed_prior_std_mps ** 2, s.gust_sigma_mps ** 2, s.gust_sigma_mps ** 2])
+            self.v_scale = max(float(airspeed_guess_mps), 0.5)   # the speed the fractions are of (m/s)
+            self.P = np.diag([(s.airspeed_prior_std * self.v_scale) ** 2, s.gust_sigma_mps ** 2, s.gust_sigma_mps ** 2])
             self.t = t
         dt = min(max(t - self.t, 0.0), 5.0)
         self.t = t
         # predict: V_a random walk, gust Gauss-Markov (exact discretization)
-        a = math.exp(-dt / s.gust_tau_s)
+        a = math.exp(-dt / self.gust_tau_s)
         F = np.diag([1.0, a, a])
-        Q = np.diag([s.airspeed_walk_mps_per_sqrt_s ** 2 * dt, s.gust_sigma_mps ** 2 * (1 - a * a),
+        Q = np.diag([(s.airspeed_walk_per_sqrt_s * self.v_scale) ** 2 * dt, s.gust_sigma_mps ** 2 * (1 - a * a),
                      s.gust_sigma_mps ** 2 * (1 - a * a)])
         self.x = F @ self.x
         self.P = F @ self.P @ F.T + Q
         c, sn = math.cos(heading_rad), math.sin(heading_rad)
         H = np.array([[c, 1.0, 0.0], [sn, 0.0, 1.0]])
         y = d - H @ self.x
-        S = H @ self.P @ H.T + np.eye(2) * s.measurement_std_mps ** 2
+        S = H @ self.P @ H.T + np.eye(2) * (s.measurement_std * self.v_scale) ** 2
         K = self.P @ H.T @ np.linalg.inv(S)
         self.x = self.x + K @ y
         self.P = (np.eye(3) - K @ H) @ self.P
@@ -142,6 +150,6 @@ class WindEstimator:
         alt = np.union1d(profile.altitude_m, np.linspace(0.0, max(z_m, 1.0), 25))
         base = profile(alt)
         dt = np.maximum(z_m - alt, 0.0) / max(sink_rate_mps, 0.1)
-        decay = np.exp(-dt / self.s.gust_tau_s) if gust else np.zeros_like(alt)
+        decay = np.exp(-dt / self.gust_tau_s) if gust else np.zeros_like(alt)
         offset = b[None, :] + (g - b)[None, :] * decay[:, None]
         return WindProfile(alt, base[:, 0] + offset[:, 0], base[:, 1] + offset[:, 1])

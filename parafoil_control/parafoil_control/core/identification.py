@@ -1,0 +1,86 @@
+"""The identification manoeuvre after canopy opening (issue 14): what the vehicle turns like, so
+that every vehicle-dependent G&C setting can be derived from it (parafoil_common VehicleScales).
+
+A straight second, a step of half the asymmetric travel to the right, held until the turn rate
+settles, the same step to the left, held likewise, and straight flight until the turn rate has
+settled again (the glide the guidance then measures is a straight one); then one fit of a first-order turn response
+(fit_turn_response) over the whole record. Both steps are the same size, so the heading comes
+back near where it started and the speed averages over opposite headings. Amplitudes are
+fractions of the brake travel and the step lengths follow the measured response, so nothing in
+it belongs to one vehicle: a small canopy settles in about a second, a heavy one in a few.
+"""
+import math
+
+import numpy as np
+from parafoil_common.core.vehicle_scales import VehicleScales, fit_turn_response
+
+AMPLITUDE = 0.5        # asymmetric brake of each step, fraction of the travel (normalized)
+LEAD_S = 1.0           # straight flight before the first step (s)
+MIN_STEP_S = 3.0       # each step lasts at least this long (s)
+MAX_STEP_S = 20.0      # a step that never settles (gusts, no authority) ends here (s)
+SETTLED = 0.1          # settled: the mean turn rate over the last third of the step differs from the
+                       # middle third's by less than this fraction of the change the step made
+MIN_GAIN_RPS = 1e-3    # a vehicle that does not turn at all is reported with this gain (then a log)
+DEFLECTION = {"lead": 0.0, "right": AMPLITUDE, "left": -AMPLITUDE, "recover": 0.0}
+NEXT = {"right": "left", "left": "recover", "recover": "done"}
+
+
+class TurnIdentification:
+    """Brake commands of the manoeuvre, sample by sample; ``result`` once it is over."""
+
+    def __init__(self):
+        self.phase = "lead"            # lead -> right -> left -> recover -> done
+        self.t0 = None
+        self.t_phase = None
+        self.samples = []              # (t, da commanded, yaw rate, horizontal airspeed, sink rate)
+        self.result: VehicleScales | None = None
+        self.rms_residual_rps = math.nan
+
+    @property
+    def done(self) -> bool:
+        return self.result is not None
+
+    def _mean(self, t_from, t_to):
+        r = [s[2] for s in self.samples if t_from < s[0] <= t_to]
+        return float(np.mean(r)) if r else math.nan
+
+    def _settled(self, t):
+        held = t - self.t_phase
+        if held >= MAX_STEP_S:
+            return True
+        if held < MIN_STEP_S:
+            return False
+        third = held / 3.0      # windows that grow with the step: a slow response waits for itself
+        before = self._mean(self.t_phase - min(third, 1.0), self.t_phase)
+        w0, w1 = self._mean(t - 2 * third, t - third), self._mean(t - third, t)
+        return abs(w1 - w0) < SETTLED * abs(w1 - before)
+
+    def command(self, t, yaw_rate_rps, airspeed_mps, sink_rate_mps):
+        """The asymmetric brake to fly now (+ = right turn), or None once the manoeuvre is over.
+        Non-finite samples are skipped (the last command stands)."""
+        if self.done:
+            return None
+        da_now = DEFLECTION[self.phase]
+        if not all(math.isfinite(v) for v in (t, yaw_rate_rps, airspeed_mps, sink_rate_mps)):
+            return da_now
+        if self.t0 is None:
+            self.t0 = self.t_phase = t
+        if self.phase == "lead" and t - self.t_phase >= LEAD_S:
+            self.phase, self.t_phase = "right", t
+        elif self.phase in NEXT and self._settled(t):
+            if NEXT[self.phase] == "done":
+                self._finish()
+                return None
+            self.phase, self.t_phase = NEXT[self.phase], t
+        da = DEFLECTION[self.phase]
+        # the yaw rate measured now answers the commands before it (first_order's one-step lag)
+        self.samples.append((t, da, yaw_rate_rps, airspeed_mps, sink_rate_mps))
+        return da
+
+    def _finish(self):
+        t, da, r, v, w = (np.array(c) for c in zip(*self.samples))
+        k, b, tau, rms = fit_turn_response(t, da, r)
+        self.rms_residual_rps = rms
+        self.result = VehicleScales(turn_gain_rps=max(k, MIN_GAIN_RPS), turn_bias_rps=b,
+                                    turn_time_constant_s=tau, speed_mps=float(np.mean(v)),
+                                    sink_rate_mps=float(np.mean(w)), identified_at_s=float(t[-1]))
