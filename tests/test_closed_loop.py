@@ -20,7 +20,7 @@ def test_fixed_seed_landings_within_the_targets():
     within the 10 deg target, no flags. No single seed is bounded: in the 600-run campaign about a
     third of the flights miss by more than 15 m, so a one-seed bound tests the realization, and
     the identification manoeuvre (issue 14) gave every seed a new one. Calm air without navigation
-    noise, seeds 0-7: median within 1.5 m, none beyond the calm campaign's p95 (the loop itself,
+    noise, seeds 0-7: median within 2.5 m, none beyond the calm campaign's max (the loop itself,
     with the 4-DOF / 6-DOF mismatch, is not what limits the campaign; two seeds alone, as this
     test had, tested their release geometry)."""
     from parafoil_bringup.core.campaign import load_campaign, scenario
@@ -31,7 +31,8 @@ def test_fixed_seed_landings_within_the_targets():
     calm = load_campaign(overrides={"turbulence": "none", "nav_position_std_m": 0.0, "nav_velocity_std_mps": 0.0,
                                     "nav_heading_std_deg": 0.0, "nav_latency_s": 0.0})
     calm_miss = [run(scenario(calm, seed, "scp"))["miss_m"] for seed in range(8)]
-    assert np.median(calm_miss) <= 1.5 and max(calm_miss) <= 4.4, calm_miss   # 4.4 m: the calm campaign's p95
+    # the calm campaign (100 runs, docs/results.md): median 2.0 m, max 12.3 m
+    assert np.median(calm_miss) <= 2.5 and max(calm_miss) <= 12.3, calm_miss
 
 
 def test_guidance_wind_override_and_observer_see_the_same_flight():

@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 import pytest
-from parafoil_control.core import TrackingController
+from parafoil_control.core import TrackingController, identification
 from parafoil_sim.core.scenario import FlightConditions, build_sim, truth_wind
 from parafoil_sim.core.vehicle import bundled_vehicles, load_vehicle
 from parafoil_sim.vehicle_tables import steady
@@ -52,4 +52,5 @@ def test_identification_measures_the_plant(vehicle):
     assert v.turn_time_constant_s == pytest.approx(_step_mean_lag_s(vehicle), rel=0.3)
     assert v.speed_mps == pytest.approx(air_trim, rel=0.1)
     assert v.sink_rate_mps == pytest.approx(sink_trim, rel=0.1)
-    assert nav.t < 20.0                           # a short manoeuvre: a few time constants per step
+    # the first step also turns towards the target (up to MAX_STEP_S); the others end when settled
+    assert nav.t < identification.LEAD_S + 3 * identification.MAX_STEP_S

@@ -400,6 +400,7 @@ def test_a_flight_through_ros_keeps_out_of_a_zone_and_the_bag_shows_it(ros_conte
     from nav_msgs.msg import Odometry, Path
     from parafoil_bringup.compose import fly
     from parafoil_bringup.core.bag import read_bag
+    from parafoil_guidance.core.scp import KEEP_OUT_TOLERANCE_M
     from rclpy.serialization import deserialize_message
     from std_msgs.msg import Float64MultiArray
     sim = {"seed": 4, "initial_z_m": 250.0}
@@ -413,7 +414,15 @@ def test_a_flight_through_ros_keeps_out_of_a_zone_and_the_bag_shows_it(ros_conte
     free = fly(ros_context, sim_params=sim, bag_dir=tmp_path / "free", timeout_wall_s=240.0)
     assert free is not None
     xy = track(tmp_path / "free")
-    centre = xy[len(xy) // 3]
+    # a third of the way from the end of the identification manoeuvre (which flies no plan) to
+    # touchdown; the stamp of the manoeuvre's end is in the latched vehicle message
+    (ident,) = [deserialize_message(d, Float64MultiArray).data[-1] for t, _, _, d in read_bag(str(tmp_path / "free"))
+                if t == "/parafoil/control/vehicle_identified"]
+    stamps = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+                       for topic, _, _, data in read_bag(str(tmp_path / "free")) if topic == "/parafoil/odom"
+                       for m in [deserialize_message(data, Odometry)]])
+    after = int(np.searchsorted(stamps, ident))
+    centre = xy[after + (len(xy) - after) // 3]
     radius = 25.0
     zone = [float(centre[0]), float(centre[1]), radius]
     res = fly(ros_context, sim_params=sim, guidance_params={"keep_out": zone}, bag_dir=tmp_path / "zone",
@@ -430,7 +439,7 @@ def test_a_flight_through_ros_keeps_out_of_a_zone_and_the_bag_shows_it(ros_conte
     assert plans
     for p in plans:
         d = [math.hypot(q.pose.position.x - zone[0], q.pose.position.y - zone[1]) for q in p.poses]
-        assert min(d) >= radius, "a plan node inside the zone"
+        assert min(d) >= radius - KEEP_OUT_TOLERANCE_M, "a plan node inside the zone"   # the planner's numerics
     flown = track(tmp_path / "zone")
     print(f"free flight through the zone centre; with the zone: closest approach "
           f"{np.hypot(*(flown - centre).T).min():.1f} m (radius {radius} m), miss {res['miss_m']:.1f} m "

@@ -12,3 +12,4 @@ heading_deg: [-180.0, 180.0]       # any heading
 wind_speed_10m_mps: [3.0, 6.0]     # our choice: "strong" against the ~18 m/s airspeed, with shear
 shear_exponent: [0.10, 0.20]
 turbulence: light                  # MIL-F-8785C light, as in every campaign here
+em: {heading_constraint: false}    # the paper's EM: homing on the target after the energy management, no final turn

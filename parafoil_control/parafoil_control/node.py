@@ -202,7 +202,7 @@ class ControlNode(Node):
             self.pub_authority.publish(self._Float64MultiArray(data=[float(lo), float(hi)]))
         if cmd.mode in ("invalid_input",):
             mode = "hold_invalid_nav"
-        elif cmd.mode in ("identification", "identification_hold"):
+        elif cmd.mode == "identification":
             mode = cmd.mode
         left, right = cmd.left, cmd.right
         if not (math.isfinite(left) and math.isfinite(right)):  # pragma: no cover - core guarantees finite

@@ -1,9 +1,11 @@
 """The identification manoeuvre after canopy opening (issue 14): what the vehicle turns like, so
 that every vehicle-dependent G&C setting can be derived from it (parafoil_common VehicleScales).
 
-A straight second, a step of half the asymmetric travel to the right, held until the turn rate
-settles, the same step to the left, held likewise, and straight flight until the turn rate has
-settled again (the glide the guidance then measures is a straight one); then one fit of a first-order turn response
+A straight second, a step of half the asymmetric travel turning towards the target, held until
+the turn rate settles and the heading is within 30 deg of the target's bearing (at most 20 s:
+a heavy canopy released facing away would otherwise spend the manoeuvre flying away), the same
+step the other way, held until settled, and straight flight until the turn rate has settled
+again (the glide the guidance then measures is a straight one); then one fit of a first-order turn response
 (fit_turn_response) over the whole record. Both steps are the same size, so the heading comes
 back near where it started and the speed averages over opposite headings. Amplitudes are
 fractions of the brake travel and the step lengths follow the measured response, so nothing in
@@ -21,15 +23,16 @@ MAX_STEP_S = 20.0      # a step that never settles (gusts, no authority) ends he
 SETTLED = 0.1          # settled: the mean turn rate over the last third of the step differs from the
                        # middle third's by less than this fraction of the change the step made
 MIN_GAIN_RPS = 1e-3    # a vehicle that does not turn at all is reported with this gain (then a log)
-DEFLECTION = {"lead": 0.0, "right": AMPLITUDE, "left": -AMPLITUDE, "recover": 0.0}
-NEXT = {"right": "left", "left": "recover", "recover": "done"}
+TOWARDS_RAD = math.radians(30.0)   # the first step ends only once the heading is this close to the target
+NEXT = {"first": "second", "second": "recover", "recover": "done"}
 
 
 class TurnIdentification:
     """Brake commands of the manoeuvre, sample by sample; ``result`` once it is over."""
 
     def __init__(self):
-        self.phase = "lead"            # lead -> right -> left -> recover -> done
+        self.phase = "lead"            # lead -> first -> second -> recover -> done
+        self.sign = 1.0                # the first step's deflection sign (+ = right turn)
         self.t0 = None
         self.t_phase = None
         self.samples = []              # (t, da commanded, yaw rate, horizontal airspeed, sink rate)
@@ -55,24 +58,32 @@ class TurnIdentification:
         w0, w1 = self._mean(t - 2 * third, t - third), self._mean(t - third, t)
         return abs(w1 - w0) < SETTLED * abs(w1 - before)
 
-    def command(self, t, yaw_rate_rps, airspeed_mps, sink_rate_mps):
+    def _deflection(self):
+        return {"lead": 0.0, "first": self.sign * AMPLITUDE, "second": -self.sign * AMPLITUDE,
+                "recover": 0.0}[self.phase]
+
+    def command(self, t, yaw_rate_rps, airspeed_mps, sink_rate_mps, bearing_error_rad=math.nan):
         """The asymmetric brake to fly now (+ = right turn), or None once the manoeuvre is over.
-        Non-finite samples are skipped (the last command stands)."""
+        bearing_error_rad: the target's bearing minus the heading (+ = target to the left), NaN if
+        unknown. Non-finite samples are skipped (the last command stands)."""
         if self.done:
             return None
-        da_now = DEFLECTION[self.phase]
+        da_now = self._deflection()
         if not all(math.isfinite(v) for v in (t, yaw_rate_rps, airspeed_mps, sink_rate_mps)):
             return da_now
         if self.t0 is None:
             self.t0 = self.t_phase = t
+        towards = not math.isfinite(bearing_error_rad) or abs(bearing_error_rad) < TOWARDS_RAD
         if self.phase == "lead" and t - self.t_phase >= LEAD_S:
-            self.phase, self.t_phase = "right", t
-        elif self.phase in NEXT and self._settled(t):
+            self.phase, self.t_phase = "first", t
+            self.sign = -1.0 if math.isfinite(bearing_error_rad) and bearing_error_rad > 0.0 else 1.0
+        elif self.phase in NEXT and self._settled(t) and (self.phase != "first" or towards
+                                                            or t - self.t_phase >= MAX_STEP_S):
             if NEXT[self.phase] == "done":
                 self._finish()
                 return None
             self.phase, self.t_phase = NEXT[self.phase], t
-        da = DEFLECTION[self.phase]
+        da = self._deflection()
         # the yaw rate measured now answers the commands before it (first_order's one-step lag)
         self.samples.append((t, da, yaw_rate_rps, airspeed_mps, sink_rate_mps))
         return da

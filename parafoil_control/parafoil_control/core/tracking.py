@@ -234,7 +234,6 @@ class TrackingController:
         self.jam_new = None               # the side that jammed on the last sample (None: no news)
         self.identified_new = False       # the identification ended on the last sample
         self._jam_pending = None          # a jam found during the identification
-        self._hold_heading = None         # after the identification, until the first guidance output
         self.i_along = 0.0
         self.last = BrakeCommand(0.0, 0.0, 0.0, 0.0, 0.0, "init")
         self._t_prev = None
@@ -291,7 +290,7 @@ class TrackingController:
         self.jam_new = None if brakes is None else self.jam.update(nav.t, (self.last.left, self.last.right), brakes)
         self.identified_new = False
         if self.scales is None:
-            cmd = self._identify(nav, wind)
+            cmd = self._identify(nav, wind, target_xy)
             if self.jam_new is not None or not self.identified_new:
                 self._jam_pending = self.jam_new if self.jam_new is not None else self._jam_pending
                 self.jam_new = None      # reported once there is a turn map to say what is left
@@ -299,12 +298,6 @@ class TrackingController:
                 self.jam_new, self._jam_pending = self._jam_pending, None
             return cmd
         x, y, z = nav.position_m
-        if output is None and self._hold_heading is not None:
-            # straight flight on the heading the manoeuvre ended on, while the guidance measures the
-            # glide it will plan with (homing would turn, and a turn raises the sink)
-            return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, self._hold_heading,
-                                      mode="identification_hold")
-        self._hold_heading = None
         if isinstance(output, HeadingCommand):
             return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, output.heading_rad,
                                       mode=output.phase)
@@ -313,15 +306,17 @@ class TrackingController:
         bearing = math.atan2(target_xy[1] - y, target_xy[0] - x) if finite(x, y) else nav.heading_rad
         return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, bearing, mode="homing")
 
-    def _identify(self, nav: NavState, wind=None):
+    def _identify(self, nav: NavState, wind=None, target_xy=(0.0, 0.0)):
         """One sample of the identification manoeuvre (guidance outputs wait until it is over)."""
-        v = nav.velocity_mps
-        w = (0.0, 0.0) if wind is None or not finite(float(nav.position_m[2])) else wind(nav.position_m[2])
-        da = self.identification.command(nav.t, nav.yaw_rate_rps, math.hypot(v[0] - w[0], v[1] - w[1]), -v[2])
+        v, (x, y, z) = nav.velocity_mps, nav.position_m
+        w = (0.0, 0.0) if wind is None or not finite(float(z)) else wind(z)
+        bearing_error = wrap_pi(math.atan2(target_xy[1] - y, target_xy[0] - x) - nav.heading_rad) \
+            if finite(float(x), float(y), nav.heading_rad) else math.nan
+        da = self.identification.command(nav.t, nav.yaw_rate_rps, math.hypot(v[0] - w[0], v[1] - w[1]), -v[2],
+                                         bearing_error)
         if da is None:
             self.set_scales(self.identification.result)
             self.identified_new = True
-            self._hold_heading = nav.heading_rad if finite(nav.heading_rad) else 0.0
             da = 0.0
         left, right = mix_brakes(self.g.ds_trim, da)
         self.last = BrakeCommand(left, right, right - left, 0.5 * (left + right), 0.0, "identification")
