@@ -74,7 +74,8 @@ def test_killed_campaign_resumes_to_the_uninterrupted_result(tmp_path):
     os.remove(cut / "summary.json")
     r = _montecarlo("--summarize", str(cut))
     assert r.returncode == 0 and _runs(cut)[0] == a
-    assert (cut / "dispersion_cdf.png").stat().st_size > 10000
+    for png in ("dispersion_cdf.png", "convergence.png", "solver.png"):   # the paper's campaign figures too
+        assert (cut / png).stat().st_size > 10000, png
 
 
 def test_a_worker_that_dies_is_a_failed_run_not_a_hung_campaign(tmp_path, monkeypatch, capsys):

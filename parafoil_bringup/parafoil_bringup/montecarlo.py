@@ -101,8 +101,9 @@ def summarize(out_dir, wall_time_s=None):
                                                                 if wall_time_s is not None else {})}}
     with open(os.path.join(out_dir, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
-    from .core.plots import campaign_plots
+    from .core.plots import campaign_plots, convergence_plots
     campaign_plots(by_g, out_dir)
+    convergence_plots(by_g, out_dir)
     nan = float("nan")
     for g in guidances:
         s = dict.fromkeys(FIGURES, nan) | {"runs_with_flags": 0} | stats[g]
@@ -258,8 +259,8 @@ def _campaign(cfg, args, out_dir, name=None):
             bar.close()
     wall = time.perf_counter() - t0
     stats, flat, crashed = summarize(out_dir, wall)   # stats: one block per guidance
-    print(f"montecarlo: wall {wall:.0f} s; {runs_path}, summary.json, dispersion_cdf.png, trajectories.png",
-          file=sys.stderr)
+    print(f"montecarlo: wall {wall:.0f} s; {runs_path}, summary.json, dispersion_cdf.png, convergence.png, "
+          "solver.png, trajectories.png", file=sys.stderr)
     return stats, flat, crashed, interrupted
 
 

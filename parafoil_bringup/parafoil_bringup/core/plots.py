@@ -87,3 +87,50 @@ def campaign_plots(results_by_guidance, out_dir, trajectories=True):
     ax.set_title("sample trajectories (blue: SCP, orange: EM)")
     fig.savefig(f"{out_dir}/trajectories.png", dpi=90)
     plt.close(fig)
+
+
+def convergence_plots(results_by_guidance, out_dir):
+    """The paper's Monte-Carlo figures: the running mean and standard deviation of the miss and of
+    the touchdown heading error against the number of runs (seed order: does the campaign settle,
+    are there outliers), and the SCP's iterations and solve time per plan (convergence.png,
+    solver.png)."""
+    colors = {"scp": "tab:blue", "em": "tab:orange"}
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.5))
+    for i, (g, runs) in enumerate(results_by_guidance.items()):
+        runs = sorted((r for r in runs if math.isfinite(r["miss_m"])), key=lambda r: r["seed"])
+        if not runs:
+            continue
+        n = np.arange(1, len(runs) + 1)
+        for a, key, unit in ((ax[0], "miss_m", "m"), (ax[1], "heading_error_deg", "deg")):
+            v = np.array([r[key] for r in runs], dtype=float)
+            mean = np.cumsum(v) / n
+            std = np.sqrt(np.maximum(np.cumsum(v ** 2) / n - mean ** 2, 0.0))
+            c = colors.get(g, f"C{i + 2}")
+            a.plot(n, mean, color=c, label=f"{g} mean ({mean[-1]:.1f} {unit})")
+            a.plot(n, std, color=c, ls="--", label=f"{g} std ({std[-1]:.1f} {unit})")
+    for a, what in zip(ax, ("miss distance [m]", "touchdown heading error [deg]")):
+        a.set_xlabel("runs")
+        a.set_ylabel(what)
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=8)
+    ax[0].set_title("running mean and std of the miss")
+    ax[1].set_title("running mean and std of the heading error")
+    fig.tight_layout()
+    fig.savefig(f"{out_dir}/convergence.png", dpi=90)
+    plt.close(fig)
+    scp = [r for r in results_by_guidance.get("scp", []) if r.get("replans")]
+    if not scp:
+        return
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.5))
+    it = [r["scp_iterations_max"] for r in scp]
+    ms = [r["solve_time_ms_median"] for r in scp]
+    ax[0].hist(it, bins=range(0, max(it) + 2), color="tab:blue")
+    ax[0].set_xlabel("SCP iterations (most in the flight's plans)")
+    ax[0].set_ylabel("runs")
+    ax[0].set_title(f"iterations per plan: max {max(it)}")
+    ax[1].hist(ms, bins=40, color="tab:blue")
+    ax[1].set_xlabel("solve time per plan (median of the flight's plans) [ms]")
+    ax[1].set_title(f"solve time: median {np.median(ms):.1f} ms")
+    fig.tight_layout()
+    fig.savefig(f"{out_dir}/solver.png", dpi=90)
+    plt.close(fig)
