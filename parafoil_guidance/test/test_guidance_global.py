@@ -118,3 +118,18 @@ def test_the_reference_tells_reachable_from_unreachable():
     30 m/s of wind above the 18.5 m/s airspeed is not."""
     assert reference_reaches(CASES["overhead"])
     assert not reference_reaches(problem_at(0, 0, 0.0, wind=(30.0, 0.0), target=(100.0, 0.0)))
+
+
+def test_a_poor_warm_plan_is_judged_on_the_turn_rate_envelope():
+    """After a brake jam one side keeps a 0.002 rad/s sliver: the warm-replan allowance is the
+    turn radius of the envelope max(|min|, max) (V / 0.25 = 74 m here), not V / 0.002 = 9.25 km,
+    so a warm plan 500 m off a reachable target is poor and gets the extra starts."""
+    from types import SimpleNamespace
+    p = GuidanceProblem(x_m=-600.0, y_m=0.0, z_m=1000.0, heading_rad=0.0, target_x_m=0.0, target_y_m=0.0,
+                        target_heading_rad=0.0, airspeed_mps=18.5, sink_rate_mps=7.9, max_turn_rate_rps=0.002,
+                        min_turn_rate_rps=-0.25, final_approach_turn_rate_rps=0.002)
+    plan = SimpleNamespace(keep_out_intrusion_m=0.0, reachable_miss_lower_bound_m=0.0, terminal_miss_m=500.0)
+    planner = ScpGuidance()
+    assert planner._poor(p, plan, warm=True)
+    plan.terminal_miss_m = 0.5 * 18.5 / 0.25        # within one envelope radius: still converging
+    assert not planner._poor(p, plan, warm=True)

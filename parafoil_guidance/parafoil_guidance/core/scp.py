@@ -610,11 +610,14 @@ class ScpGuidance:
         if plan.keep_out_intrusion_m > KEEP_OUT_TOLERANCE_M + start_depth:   # (a start inside is not the plan's)
             return True
         bound = max(plan.reachable_miss_lower_bound_m, self._keep_out_miss_floor_m(problem))
-        turn_loss = math.pi * problem.airspeed_mps / problem.max_turn_rate_rps if bound > self.settings.reach_m else 0.0
+        # the turn radius of the turn rate envelope: after a jam one side may keep only a sliver
+        # of turn rate, and the turns are flown on the other side
+        rate = max(problem.max_turn_rate_rps, abs(problem.min_turn_rate_rps or 0.0))
+        turn_loss = math.pi * problem.airspeed_mps / rate if bound > self.settings.reach_m else 0.0
         # a warm replan is a real-time iteration: capped at a few iterations, it may still be
         # converging (the next replan continues it), so it is poor only when it ends more than a
         # turn radius further away than it must: it settled in the wrong basin
-        radius = problem.airspeed_mps / problem.max_turn_rate_rps if warm else 0.0
+        radius = problem.airspeed_mps / rate if warm else 0.0
         return plan.terminal_miss_m > self.settings.reach_m + bound + turn_loss + radius
 
     def _keep_out_miss_floor_m(self, problem):
