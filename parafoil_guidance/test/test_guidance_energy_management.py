@@ -62,3 +62,25 @@ def test_em_ignores_a_non_finite_sample_and_dead_reckons_after_a_fix():
     out = em.step(bad, wind)                     # after a fix: the command comes from dead reckoning
     assert em.nav_filter.mode == "dead_reckoning" and out is not good and em.phase == phase
     assert math.isfinite(out.heading_rad) and out.heading_rad == pytest.approx(good.heading_rad, abs=0.05)
+
+
+def test_em_without_the_heading_constraint_homes_after_the_energy_management():
+    """heading_constraint false (the paper's EM): no final-turn point and no final turn into the
+    wind; it leaves the energy management with the height to reach the target (times the margin)
+    and homes on it."""
+    import dataclasses
+    wind = WindProfile.constant(0.0, 2.0)
+    em = em_for()
+    em.s = dataclasses.replace(em.s, heading_constraint=False)
+    phases, t, w = [], 0.0, np.array(wind(0.0))
+    x, y, z, heading = -300.0, 200.0, 400.0, 0.0
+    while z > 0.0:
+        v = 7.0 * np.array([math.cos(heading), math.sin(heading)]) + w
+        cmd = em.step(NavState(t, np.array([x, y, z]), np.array([v[0], v[1], -3.0]), heading, 0.0), wind)
+        if not phases or phases[-1] != cmd.phase:
+            phases.append(cmd.phase)
+        heading += float(np.clip(wrap_pi(cmd.heading_rad - heading), -0.03, 0.03))
+        x, y, z, t = x + v[0] * 0.1, y + v[1] * 0.1, z - 0.3, t + 0.1
+    assert "to_ftp" not in phases and "final_turn" not in phases and phases[-1] == "final_approach"
+    assert phases.index("energy_management") < phases.index("final_approach")
+    assert math.hypot(x, y) < 60.0                            # the baseline's accuracy class, not a target

@@ -113,6 +113,8 @@ class EnergyManagementGuidance:
             # altitude needed to reach the FTP (worst case: flying downwind costs the least time)
             d_ftp = math.hypot(ftp[0] - x, ftp[1] - y)
             h_need = h_fa + sink * d_ftp / max(airspeed, 0.5)
+            if not s.heading_constraint:   # no final approach to lay out: the height to reach the target
+                h_need = sink * math.hypot(tx - x, ty - y) / max(airspeed, 0.5)
             if z <= s.energy_margin * h_need:
                 self.phase = "to_ftp" if s.heading_constraint else "final_approach"
             else:
