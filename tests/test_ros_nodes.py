@@ -463,3 +463,10 @@ def test_land_with_the_guidance_killed_and_restarted_records_the_restart(tmp_pat
     assert len(s["guidance_restarts_at_s"]) == 1 and 60.0 <= s["guidance_restarts_at_s"][0] < s["flight_time_s"]
     assert s["exit_codes"]["guidance_killed"] == -9 and s["exit_codes"]["guidance"] == 0
     assert (run_dir / "guidance_killed.log").stat().st_size > 0 and (run_dir / "guidance.log").stat().st_size > 0
+    # the vehicle is identified once (control) and each guidance process, the restarted one from
+    # the latched message, logs the settings it derived from it in one line
+    logs = {n: (run_dir / f"{n}.log").read_text() for n in ("control", "guidance_killed", "guidance")}
+    assert logs["control"].count("control: vehicle identified") == 1
+    for n in ("guidance_killed", "guidance"):
+        lines = [x for x in logs[n].splitlines() if "guidance: vehicle identified" in x]
+        assert len(lines) == 1 and "derived settings: max_turn_rate_rps" in lines[0], (n, lines)
