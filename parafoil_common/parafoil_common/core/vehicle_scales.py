@@ -61,7 +61,7 @@ class VehicleScales:
 
     def describe(self) -> str:
         return (f"turn gain {self.turn_gain_rps:.3f} rad/s per unit brake, bias {self.turn_bias_rps:+.4f} rad/s, "
-                f"time constant {self.turn_time_constant_s:.2f} s, speed {self.speed_mps:.2f} m/s, "
+                f"turn lag {self.turn_time_constant_s:.2f} s, speed {self.speed_mps:.2f} m/s, "
                 f"sink {self.sink_rate_mps:.2f} m/s, min turn radius {self.turn_radius_m:.1f} m")
 
 
