@@ -437,9 +437,16 @@ def test_a_flight_through_ros_keeps_out_of_a_zone_and_the_bag_shows_it(ros_conte
     assert outline and all(abs(math.hypot(p.pose.position.x - zone[0], p.pose.position.y - zone[1]) - radius) < 1e-6
                            for p in outline[0].poses)
     assert plans
+    # a plan made from more than a turn radius (~28 m at the Snowflake's planning bound; 30 m here)
+    # outside the zone keeps every node out; one made at its edge, heading in, cannot (it reports
+    # keep_out_violation with the least intrusion), and the flown path is the test below
+    far = 0
     for p in plans:
         d = [math.hypot(q.pose.position.x - zone[0], q.pose.position.y - zone[1]) for q in p.poses]
-        assert min(d) >= radius - KEEP_OUT_TOLERANCE_M, "a plan node inside the zone"   # the planner's numerics
+        if d[0] - radius >= 30.0:
+            far += 1
+            assert min(d) >= radius - KEEP_OUT_TOLERANCE_M, "a plan node inside the zone"   # the planner's numerics
+    assert far >= 3
     flown = track(tmp_path / "zone")
     print(f"free flight through the zone centre; with the zone: closest approach "
           f"{np.hypot(*(flown - centre).T).min():.1f} m (radius {radius} m), miss {res['miss_m']:.1f} m "

@@ -11,7 +11,7 @@ parafoil_control:
     along_integral_turns: 5.0  # along-track integral time in 1 / k (the time to turn 1 rad at full deflection): k_along_i = k_along k / this [settable in flight]
     ds_trim: 0.2  # nominal symmetric brake: authority both ways [settable in flight]
     ds_max: 0.6  # max symmetric brake while tracking [settable in flight]
-    flare_time_constants: 3.3  # flare: full symmetric brake for the last this-many turn lags (mean lags of the descent (actuator and canopy response) at the identified sink rate [settable in flight]
+    flare_time_constants: 3.3  # flare: full symmetric brake for the last this-many turn lags of the descent (the actuator and canopy response) at the identified sink rate [settable in flight]
     flare_brake: 1.0  # flare symmetric brake [settable in flight]
     # ControlNodeSettings
     target_x_m: 0.0  # target east for homing (m, map) [settable in flight]

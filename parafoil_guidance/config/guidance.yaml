@@ -24,6 +24,7 @@ parafoil_guidance:
     margin_gust_floor: 0.06  # estimated gust RMS, fraction of the airspeed, below which no margin is kept: what the estimator reports in still air
     time_margin_floor_turns: 4.0  # no energy margin on the last this-many 1 / k of the descent, where a surplus can no longer be spent
     estimate_gust: true  # plan with the in-flight gust estimate, decaying over the plan, and the filter's airspeed
+    keep_out_margin_radii: 0.2  # plans keep this far outside every keep-out zone, in min turn radii: the room for the tracking error of the flown path
     estimate_wind_bias: false  # plan with the in-flight estimate of the forecast error (the estimator's slow average), held constant over altitude
     # ScpSettings
     scp_max_iterations: 35  # SCP iteration cap (the paper: < 35)

@@ -11,7 +11,7 @@ from parafoil_common.core.timebase import TIME_TOLERANCE_S
 from parafoil_common.core.vehicle_scales import VehicleScales
 
 from .model import DescentModel
-from .problem import GuidanceProblem, ProblemError, Weights
+from .problem import GuidanceProblem, KeepOutZone, ProblemError, Weights
 from .scp import Plan, ScpGuidance, ScpSettings
 from .wind_estimator import WindEstimator, WindEstimatorSettings
 
@@ -60,6 +60,8 @@ class ReplanSettings:
                                                   "where a surplus can no longer be spent", 0.0, 1000.0)
     estimate_gust: bool = setting(True, "plan with the in-flight gust estimate, decaying over the plan, and the "
                                         "filter's airspeed")
+    keep_out_margin_radii: float = setting(0.2, "plans keep this far outside every keep-out zone, in min turn "
+                                                "radii: the room for the tracking error of the flown path", 0.0, 10.0)
     estimate_wind_bias: bool = setting(False, "plan with the in-flight estimate of the forecast error (the "
                                               "estimator's slow average), held constant over altitude")
 
@@ -122,7 +124,8 @@ class Replanner:
                 "margin_gust_reference_mps": None if self.s.margin_gust_reference is None
                 else self.s.margin_gust_reference * air,
                 "margin_gust_floor_mps": self.s.margin_gust_floor * air,
-                "time_margin_floor_s": self.s.time_margin_floor_turns / k}
+                "time_margin_floor_s": self.s.time_margin_floor_turns / k,
+                "keep_out_margin_m": self.s.keep_out_margin_radii * air / k}
 
     def describe_derived(self) -> str:
         return ", ".join(f"{n} {v:.4g}" if v is not None else f"{n} none" for n, v in self.derived().items())
@@ -249,7 +252,9 @@ class Replanner:
                                 turn_accel=self.s.turn_accel_weight),
                 turn_rate_rps=self.plan.sample(t).turn_rate_rps if self.plan is not None else None,
                 nodes=self.s.nodes, t0_s=float(t), final_approach_s=d["final_approach_s"],
-                final_approach_turn_rate_rps=min(d["final_approach_turn_rate_rps"], max_rate), keep_out=self.keep_out)
+                final_approach_turn_rate_rps=min(d["final_approach_turn_rate_rps"], max_rate),
+                keep_out=tuple(KeepOutZone(ko.x_m, ko.y_m, ko.radius_m + d["keep_out_margin_m"])
+                               for ko in self.keep_out))
         except ProblemError as e:
             self.last_error = f"problem rejected: {e}"
             return None
