@@ -369,6 +369,11 @@ def run_node(factory, args=None, name="node"):
         return 2
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception as e:
+        # rclpy's signal handler shuts the context down; a spin already past its shutdown check
+        # then fails to build its wait set on the invalid context (RCLError): that is the same stop
+        if type(e).__name__ != "RCLError" or rclpy.ok():
+            raise
     finally:
         # a second SIGINT/SIGTERM (a launcher signalling the process group while `ros2 run` also
         # forwards it) must not interrupt the shutdown: it truncated a bag mid-chunk, and landing
