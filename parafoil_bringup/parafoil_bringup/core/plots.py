@@ -112,7 +112,8 @@ def convergence_plots(results_by_guidance, out_dir):
         a.set_xlabel("runs")
         a.set_ylabel(what)
         a.grid(True, alpha=0.3)
-        a.legend(fontsize=8)
+        if a.get_legend_handles_labels()[0]:
+            a.legend(fontsize=8)
     ax[0].set_title("running mean and std of the miss")
     ax[1].set_title("running mean and std of the heading error")
     fig.tight_layout()
