@@ -81,6 +81,7 @@ class GuidanceNode(Node):
             self.create_subscription(Float64MultiArray, TOPIC["turn_authority"], self._on_turn_authority,
                                      latched_qos())
         self.wind = None
+        self._vehicle_waited = False
         self.stamps = StampGate()          # no plan from a sample out of time order
         self._cv = threading.Condition()
         self._pending = None
@@ -214,6 +215,13 @@ class GuidanceNode(Node):
         if self.wind is None:
             self._diag(t, 1, "waiting for the wind profile", {})
             return
+        if not self._vehicle_waited:
+            # a guidance started mid-flight (after a crash) gets the identified vehicle latched,
+            # maybe just after its first sample: wait for it once, as for the wind profile (on a
+            # fresh flight the identification is still to come and this first wait runs out)
+            self._vehicle_waited = True
+            while self.guidance.scales is None and time.monotonic() - t_wait < self.wind_wait_s:
+                time.sleep(0.005)
         w0 = time.perf_counter()
         out = self.guidance.step(sample, self.wind)
         heading_cmd = out if isinstance(out, HeadingCommand) else None
