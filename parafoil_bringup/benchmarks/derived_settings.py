@@ -15,25 +15,15 @@ from parafoil_sim.core.vehicle import bundled_vehicles
 
 
 def derived(vehicle, seed=0):
-    from parafoil_control.core import tracking
-    made = []
-    orig = tracking.TrackingController.__init__
-
-    def capture(self, *a, **k):
-        orig(self, *a, **k)
-        made.append(self)
-    tracking.TrackingController.__init__ = capture
+    from parafoil_control.core import ControllerGains, TrackingController
+    scn = scenario(load_campaign(overrides={"vehicle": vehicle}), seed, "scp")
+    ctrl = TrackingController(ControllerGains(**scn.gains))
     seen = {}
 
     def observe(t, nav, g, sim):
-        if made[-1].scales is not None and g.plan is not None and "guidance" not in seen:
+        if ctrl.scales is not None and g.plan is not None and "guidance" not in seen:
             seen["guidance"] = g.derived()
-    try:
-        scn = scenario(load_campaign(overrides={"vehicle": vehicle}), seed, "scp")
-        res = closed_loop.run(scn, observer=observe)
-    finally:
-        tracking.TrackingController.__init__ = orig
-    ctrl = made[-1]
+    res = closed_loop.run(scn, controller=ctrl, observer=observe)
     em = make_guidance("em")
     em.set_vehicle(ctrl.scales)
     return {"scales": dataclasses.asdict(ctrl.scales), "control": dataclasses.asdict(ctrl.d),

@@ -25,21 +25,12 @@ CASES = {"rigging +0.1": {"rigging_asymmetry": 0.1}, "rigging -0.1": {"rigging_a
 def fly(seed, fault):
     import dataclasses
 
-    from parafoil_control.core import tracking
-    made = []
-    orig = tracking.TrackingController.__init__
-
-    def capture(self, *a, **k):
-        orig(self, *a, **k)
-        made.append(self)
-    tracking.TrackingController.__init__ = capture
+    from parafoil_control.core import ControllerGains, TrackingController
+    scn = dataclasses.replace(scenario(load_campaign(), seed, "scp"), **fault)
+    ctrl = TrackingController(ControllerGains(**scn.gains))
     trace = []
-    try:
-        scn = dataclasses.replace(scenario(load_campaign(), seed, "scp"), **fault)
-        res = closed_loop.run(scn, observer=lambda t, nav, g, sim: made[-1].map and trace.append(
-            (t, made[-1].map.k, made[-1].map.b)))
-    finally:
-        tracking.TrackingController.__init__ = orig
+    res = closed_loop.run(scn, controller=ctrl, observer=lambda t, nav, g, sim: ctrl.map and trace.append(
+        (t, ctrl.map.k, ctrl.map.b)))
     return res["miss_m"], np.array(trace)
 
 

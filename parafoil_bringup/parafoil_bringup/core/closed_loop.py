@@ -87,25 +87,28 @@ def gust_recorder(record):
     return observe
 
 
-def fly_with_perfect_wind(scn: Scenario, observer=None) -> dict:
+def fly_with_perfect_wind(scn: Scenario, observer=None, controller=None) -> dict:
     """wind_knowledge "perfect": a first flight records the gusts met against altitude; the
     scenario is then flown again with the guidance knowing that realized wind (mean + gust) as
     its wind profile, the in-flight gust estimate off (its job is what the preview does)."""
     record = []
     first = run(dataclasses.replace(scn, wind_knowledge="forecast"), observer=gust_recorder(record))
     again = dataclasses.replace(scn, wind_knowledge="forecast", replan={**scn.replan, "estimate_gust": False})
-    res = run(again, observer=observer, guidance_wind=preview_profile(scn, record))
+    res = run(again, observer=observer, guidance_wind=preview_profile(scn, record), controller=controller)
     res["wall_time_s"] += first["wall_time_s"]
     return res
 
 
-def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) -> dict:
+def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None,
+        controller: TrackingController | None = None) -> dict:
     """Fly one scenario to touchdown. observer(t, nav, guidance, sim), if given, is called at
     every control step after guidance (diagnostics such as benchmarks/miss_budget.py).
     guidance_wind replaces the wind the guidance knows (studies such as benchmarks/gust_preview.py);
-    the landing heading stays the one of the scenario's known wind."""
+    the landing heading stays the one of the scenario's known wind. controller: a fresh
+    TrackingController to fly with (studies read its identified vehicle and turn map after the
+    flight); None = one with the scenario's gains."""
     if scn.wind_knowledge == "perfect" and guidance_wind is None:
-        return fly_with_perfect_wind(scn, observer)
+        return fly_with_perfect_wind(scn, observer, controller)
     if scn.wind_knowledge not in ("forecast", "perfect"):
         raise ValueError(f"wind_knowledge must be forecast|perfect (got {scn.wind_knowledge!r})")
     if scn.single_reference and scn.guidance == "scp":
@@ -116,7 +119,8 @@ def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None) 
     truth = truth_wind(scn)
     wind = known_wind(scn, truth)
     sim = build_sim(scn, truth)
-    ctrl = TrackingController(ControllerGains(**scn.gains))    # identifies the vehicle first
+    # identifies the vehicle first
+    ctrl = controller if controller is not None else TrackingController(ControllerGains(**scn.gains))
     guidance = make_guidance(scn.guidance, replan=scn.replan, wind_estimator=scn.wind_estimator, em=scn.em)
     psi_f = guidance.landing_heading(wind)
     if guidance_wind is not None:
