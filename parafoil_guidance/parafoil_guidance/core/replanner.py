@@ -94,7 +94,6 @@ class Replanner:
         self.nav_filter = NavFilter()      # GNSS outages and outliers: no plan from a sample that is not a fix
         self.turn_bounds = None            # (min, max) turn rate after a jam (set_turn_authority); None: symmetric
         self.scales: VehicleScales | None = None   # the identified vehicle (set_vehicle): no plan before it
-        self._n_filter = 0
 
     def set_vehicle(self, scales: VehicleScales):
         """The vehicle the control identified: every vehicle-relative setting is derived from it and
@@ -103,7 +102,7 @@ class Replanner:
         one filter time constant of straight flight; a guidance started later plans at once."""
         self.scales = scales
         self.t_last = -math.inf
-        self.t_filter, self._n_filter, self.airspeed, self.sink = None, 0, None, None
+        self.t_filter, self.airspeed, self.sink = None, None, None
 
     @property
     def max_turn_rate_rps(self):
@@ -172,15 +171,13 @@ class Replanner:
                            force=self.nav_filter.fix_returned)
 
     def _filter(self, t, airspeed, sink):
-        """Low-pass of the measured airspeed and sink rate; until the vehicle is identified (its
-        time constant unknown), the running mean of the samples so far."""
-        self._n_filter += 1
+        """Low-pass of the measured airspeed and sink rate, at the identified vehicle's lag (it
+        starts when the identification ends: set_vehicle)."""
         if self.t_filter is None:
             self.airspeed, self.sink = airspeed, sink
         else:
-            a = 1.0 / self._n_filter if self.scales is None else \
-                1.0 - math.exp(-max(t - self.t_filter, 0.0) / (self.s.filter_time_constants *
-                                                               self.scales.turn_time_constant_s))
+            a = 1.0 - math.exp(-max(t - self.t_filter, 0.0) / (self.s.filter_time_constants *
+                                                             self.scales.turn_time_constant_s))
             self.airspeed += a * (airspeed - self.airspeed)
             self.sink += a * (sink - self.sink)
         self.t_filter = t
@@ -221,7 +218,7 @@ class Replanner:
         self.wind_estimator.update(t, velocity[:2], float(heading), w, air if self.airspeed is None else self.airspeed)
         if self.s.estimate_gust:
             air = self.wind_estimator.airspeed_mps
-        if air > 0.5 and sink > 0.1:
+        if air > 0.5 and sink > 0.1 and self.scales is not None:
             self._filter(t, air, sink)
         if self.scales is None:
             self.last_error = "waiting for the vehicle identification"
