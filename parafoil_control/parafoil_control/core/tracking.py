@@ -233,7 +233,6 @@ class TrackingController:
         self.jam = JamDetector()
         self.jam_new = None               # the side that jammed on the last sample (None: no news)
         self.identified_new = False       # the identification ended on the last sample
-        self._jam_pending = None          # a jam found during the identification
         self.i_along = 0.0
         self.last = BrakeCommand(0.0, 0.0, 0.0, 0.0, 0.0, "init")
         self._t_prev = None
@@ -291,11 +290,9 @@ class TrackingController:
         self.identified_new = False
         if self.scales is None:
             cmd = self._identify(nav, wind, target_xy)
-            if self.jam_new is not None or not self.identified_new:
-                self._jam_pending = self.jam_new if self.jam_new is not None else self._jam_pending
-                self.jam_new = None      # reported once there is a turn map to say what is left
-            else:
-                self.jam_new, self._jam_pending = self._jam_pending, None
+            # a jam found during the manoeuvre is reported once there is a turn map to say what is left
+            self.jam_new = next((i for i, p in enumerate(self.jam.jammed) if p is not None), None) \
+                if self.identified_new else None
             return cmd
         x, y, z = nav.position_m
         if isinstance(output, HeadingCommand):
