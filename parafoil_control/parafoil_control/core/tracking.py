@@ -256,8 +256,9 @@ class TrackingController:
         rates = (-self.map.k * lo + self.map.b, -self.map.k * hi + self.map.b)
         return min(rates), max(rates)
 
-    def _finish(self, t, sym, turn_rate_cmd, mode):
-        lim = self.d.max_turn_rate_rps
+    def _finish(self, t, sym, turn_rate_cmd, mode, d=None):
+        """d: the gains the caller derived for this sample (derived once per sample)."""
+        lim = (d or self.d).max_turn_rate_rps
         turn_rate_cmd = min(max(turn_rate_cmd, -lim), lim)
         asym = min(max(self.map.brake_for(turn_rate_cmd), -1.0), 1.0)
         if self.jam.any:
@@ -338,8 +339,8 @@ class TrackingController:
         if sym == sym_unsat or (sym_unsat > g.ds_max) != (along > 0):
             self.i_along += along * dt
         if z < d.flare_altitude_m:
-            return self._finish(t, g.flare_brake, rate, "flare")
-        return self._finish(t, sym, rate, "track")
+            return self._finish(t, g.flare_brake, rate, "flare", d)
+        return self._finish(t, sym, rate, "track", d)
 
     def steer_heading(self, t, z, heading, yaw_rate, heading_des, ff=0.0, mode="heading"):
         """Heading hold (baseline guidance, homing fallback)."""
@@ -350,7 +351,7 @@ class TrackingController:
         rate = ff + d.k_heading * wrap_pi(heading_des - heading)
         flare = z < d.flare_altitude_m
         sym = g.flare_brake if flare else g.ds_trim
-        return self._finish(t, sym, rate, "flare" if flare else mode)
+        return self._finish(t, sym, rate, "flare" if flare else mode, d)
 
     def hold(self, mode):
         """Bad input: keep the last finite command (never emit NaN)."""
