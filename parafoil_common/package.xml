@@ -16,6 +16,7 @@
   <depend>std_msgs</depend>
   <depend>trajectory_msgs</depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -23,6 +23,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.signal import lfilter
 
 
 @dataclass(frozen=True)
@@ -69,14 +70,10 @@ TAU_GRID_S = np.geomspace(0.05, 20.0, 80)   # time constants tried by fit_turn_r
 
 
 def first_order(u, dt, tau):
-    """y' = (u - y) / tau from y = 0, exact zero-order-hold discretization."""
+    """y' = (u - y) / tau from y = 0, exact zero-order-hold discretization:
+    y[n] = a y[n-1] + (1 - a) u[n-1], a = exp(-dt / tau)."""
     a = math.exp(-dt / tau)
-    y = np.empty_like(u)
-    acc = 0.0
-    for i, ui in enumerate(u):
-        y[i] = acc
-        acc = a * acc + (1.0 - a) * ui
-    return y
+    return lfilter([0.0, 1.0 - a], [1.0, -a], np.asarray(u, dtype=float))
 
 
 MAX_DELAY_SAMPLES = 10                      # dead times tried by fit_turn_response: 0 .. this many samples
