@@ -26,6 +26,7 @@ parafoil_guidance:
     estimate_gust: true  # plan with the in-flight gust estimate, decaying over the plan, and the filter's airspeed
     keep_out_margin_radii: 0.2  # plans keep this far outside every keep-out zone, in min turn radii: the room for the tracking error of the flown path
     estimate_wind_bias: false  # plan with the in-flight estimate of the forecast error (the estimator's slow average), held constant over altitude
+    shear_glide: true  # plan the final approach's glide in the known wind's gradient (a headwind that weakens towards the ground steepens it); false = the paper's sink
     # ScpSettings
     scp_max_iterations: 35  # SCP iteration cap (the paper: < 35)
     scp_time_budget_s: 1.0  # SCP wall-time budget (s): the best feasible iterate is returned

@@ -43,3 +43,43 @@ def test_density_law_values():
     # power law of the paper; ISA gives 1.1117 kg/m^3 at 1000 m (US-1976 table): within 0.1%
     assert density_kgpm3(0.0) == pytest.approx(1.225)
     assert density_kgpm3(1000.0) == pytest.approx(1.1117, rel=1e-3)
+
+
+# ------------------------------------------------------------------ glide in a wind gradient
+def _sheared_wind():
+    from parafoil_common.core import WindProfile
+    # a headwind for heading 0 (air moving west) that weakens from 9 m/s at 300 m to 3 m/s at 0 m
+    return WindProfile(np.array([0.0, 300.0, 2000.0]), np.array([-3.0, -9.0, -9.0]), np.zeros(3))
+
+
+def test_shear_glide_time_matches_quadrature_and_inverts():
+    from parafoil_guidance.core.model import G_MPS2, ShearGlide
+    wind = _sheared_wind()
+    m0 = DescentModel(z0_m=800.0, airspeed0_mps=17.0, sink_rate0_mps=7.6)
+    m = DescentModel(z0_m=800.0, airspeed0_mps=17.0, sink_rate0_mps=7.6, shear=ShearGlide(wind, 0.0, 250.0, 0.0))
+    gradient = -6.0 / 300.0                        # d(east wind)/dz below 300 m, 1/s (a second derivation)
+
+    def sink(z):                                   # r = r_still / (1 + V_a . w'(z) / g), V_a = v(z) east
+        return m0.sink_rate_mps(z) / (1.0 + m0.airspeed_mps(z) * gradient / G_MPS2) if z < 250.0 \
+            else m0.sink_rate_mps(z)
+
+    for z in (0.0, 40.0, 180.0, 250.0, 600.0):
+        expected, _ = quad(lambda eta: 1.0 / sink(eta), z, 800.0, points=[250.0], epsabs=1e-10)
+        assert m.time_at_altitude_s(z) == pytest.approx(expected, abs=2e-4)
+    # steeper: the descent ends sooner, by the integral of the factor (here 3.4 % over 250 m)
+    assert m.time_at_altitude_s(0.0) < m0.time_at_altitude_s(0.0) - 1.0
+    z = np.linspace(0.0, 800.0, 33)
+    assert np.allclose(m.altitude_at_time_m(m.time_at_altitude_s(z)), z, atol=1e-6)
+    assert float(m.sink_rate_mps(100.0)) == pytest.approx(sink(100.0), rel=1e-9)
+
+
+def test_shear_glide_without_gradient_is_the_closed_form():
+    from parafoil_common.core import WindProfile
+    from parafoil_guidance.core.model import ShearGlide
+    m0 = DescentModel(z0_m=800.0, airspeed0_mps=17.0, sink_rate0_mps=7.6, t0_s=3.0)
+    m = DescentModel(z0_m=800.0, airspeed0_mps=17.0, sink_rate0_mps=7.6, t0_s=3.0,
+                     shear=ShearGlide(WindProfile.constant(-8.0, 2.0), 0.0, 300.0, 0.0))
+    z = np.linspace(0.0, 800.0, 17)
+    assert np.allclose(m.time_at_altitude_s(z), m0.time_at_altitude_s(z), atol=1e-12)
+    t = np.linspace(3.0, float(m0.time_at_altitude_s(0.0)), 9)
+    assert np.allclose(m.altitude_at_time_m(t), m0.altitude_at_time_m(t), atol=1e-9)

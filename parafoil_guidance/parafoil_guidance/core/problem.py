@@ -138,6 +138,10 @@ class GuidanceProblem:
     # lower bound of the turn rate (rad/s, + left); None: -max_turn_rate_rps. After a brake jam
     # the turn authority left can be one-sided (issue 16): plan within [min, max]
     min_turn_rate_rps: float | None = None
+    # the final approach's glide in the wind gradient (core/model.py ShearGlide; beyond the paper):
+    # sink_rate_mps is then the still-air sink, and the plan's sink below the final approach's
+    # start follows the known wind's gradient along target_heading_rad
+    shear_glide: bool = True
 
     def __post_init__(self):
         def finite(name, value):

@@ -10,7 +10,7 @@ from parafoil_common.core.settings import setting
 from parafoil_common.core.timebase import TIME_TOLERANCE_S
 from parafoil_common.core.vehicle_scales import VehicleScales
 
-from .model import DescentModel
+from .model import DescentModel, shear_denominator
 from .problem import GuidanceProblem, KeepOutZone, ProblemError, Weights
 from .scp import Plan, ScpGuidance, ScpSettings
 from .wind_estimator import WindEstimator, WindEstimatorSettings
@@ -64,6 +64,8 @@ class ReplanSettings:
                                                 "radii: the room for the tracking error of the flown path", 0.0, 10.0)
     estimate_wind_bias: bool = setting(False, "plan with the in-flight estimate of the forecast error (the "
                                               "estimator's slow average), held constant over altitude")
+    shear_glide: bool = setting(True, "plan the final approach's glide in the known wind's gradient (a headwind "
+                                      "that weakens towards the ground steepens it); false = the paper's sink")
 
 
 @dataclass(frozen=True)
@@ -214,7 +216,11 @@ class Replanner:
         x, y, z = (float(v) for v in position)
         w = wind(z)
         air = math.hypot(velocity[0] - w[0], velocity[1] - w[1])
+        # the still-air sink: what this sample would sink without the wind gradient it flies in
+        # (the plans add the gradient's effect where they know the heading: core/model.py)
         sink = -float(velocity[2])
+        if self.s.shear_glide:
+            sink *= float(shear_denominator(np.array([velocity[0] - w[0], velocity[1] - w[1]]), wind, z))
         self.wind_estimator.update(t, velocity[:2], float(heading), w, air if self.airspeed is None else self.airspeed)
         if self.s.estimate_gust:
             air = self.wind_estimator.airspeed_mps
@@ -250,6 +256,7 @@ class Replanner:
                 turn_rate_rps=self.plan.sample(t).turn_rate_rps if self.plan is not None else None,
                 nodes=self.s.nodes, t0_s=float(t), final_approach_s=d["final_approach_s"],
                 final_approach_turn_rate_rps=min(d["final_approach_turn_rate_rps"], max_rate),
+                shear_glide=self.s.shear_glide,
                 keep_out=tuple(KeepOutZone(ko.x_m, ko.y_m, ko.radius_m + d["keep_out_margin_m"])
                                for ko in self.keep_out))
         except ProblemError as e:

@@ -33,7 +33,7 @@ from parafoil_common.core.settings import setting
 from scipy import sparse
 
 from .initial_guess import FAMILIES, excess_path_m, guess_headings
-from .model import GL_NODES, DescentModel
+from .model import GL_NODES, DescentModel, ShearGlide
 from .problem import GuidanceProblem
 
 KEEP_OUT_TOLERANCE_M = 0.01   # intrusion below this is numerical (the nodes keep an inflated radius)
@@ -116,6 +116,12 @@ class _Discretization:
     def __init__(self, problem: GuidanceProblem):
         p = problem
         self.model = DescentModel(p.z_m, p.airspeed_mps, p.sink_rate_mps, p.t0_s)
+        if p.shear_glide and p.target_heading_rad is not None and p.final_approach_s > 0:
+            # the final approach flies the landing heading: its glide in the wind gradient is known
+            t_fa = float(self.model.time_at_altitude_s(p.final_altitude_m)) - p.final_approach_s
+            below = float(self.model.altitude_at_time_m(max(t_fa, p.t0_s)))
+            self.model = DescentModel(p.z_m, p.airspeed_mps, p.sink_rate_mps, p.t0_s,
+                                      ShearGlide(p.wind, p.target_heading_rad, below, p.final_altitude_m))
         self.t = self.model.time_grid(p.final_altitude_m, p.nodes)
         self.dt = np.diff(self.t)
         self.z = self.model.altitude_at_time_m(self.t)
