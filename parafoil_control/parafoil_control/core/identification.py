@@ -2,8 +2,10 @@
 that every vehicle-dependent G&C setting can be derived from it (parafoil_common VehicleScales).
 
 A straight second, a step of half the asymmetric travel turning towards the target, held until
-the turn rate settles and the heading is within 30 deg of the target's bearing (at most 20 s:
-a heavy canopy released facing away would otherwise spend the manoeuvre flying away), the same
+the turn rate settles and the heading is within 30 deg of the target's bearing (however long
+that takes at the settled turn rate: a heavy canopy released facing away from the target in a
+strong wind loses its reach for every second it flies away, and a capped step left it turning back
+after the manoeuvre; a step that does not turn ends after MAX_STEP_S), the same
 step the other way, held until settled, and straight flight until the turn rate has settled
 again (the glide the guidance then measures is a straight one); then one fit of a first-order turn response
 (fit_turn_response) over the whole record. Both steps are the same size, so the heading comes
@@ -47,6 +49,18 @@ class TurnIdentification:
         r = [s[2] for s in self.samples if t_from < s[0] <= t_to]
         return float(np.mean(r)) if r else math.nan
 
+    def _turning_towards(self, t, bearing_error_rad, distance_m, airspeed_mps):
+        """The first step may go on: it is turning towards the target at a settled rate, the
+        target lies outside the turn's circle (inside it the bearing turns with the vehicle, and
+        circling there costs no reach), and the time to face it at that rate (at most half a
+        turn) has not run out yet."""
+        held = t - self.t_phase
+        rate = self._mean(t - min(held / 3.0, 1.0), t)
+        if not all(math.isfinite(v) for v in (rate, bearing_error_rad, distance_m, airspeed_mps)) \
+                or abs(rate) < MIN_GAIN_RPS or rate * bearing_error_rad <= 0.0:
+            return False
+        return distance_m > 2.0 * airspeed_mps / abs(rate) and held < MAX_STEP_S + math.pi / abs(rate)
+
     def _settled(self, t):
         held = t - self.t_phase
         if held >= MAX_STEP_S:
@@ -62,10 +76,12 @@ class TurnIdentification:
         return {"lead": 0.0, "first": self.sign * AMPLITUDE, "second": -self.sign * AMPLITUDE,
                 "recover": 0.0}[self.phase]
 
-    def command(self, t, yaw_rate_rps, airspeed_mps, sink_rate_mps, bearing_error_rad=math.nan):
+    def command(self, t, yaw_rate_rps, airspeed_mps, sink_rate_mps, bearing_error_rad=math.nan,
+                distance_m=math.nan):
         """The asymmetric brake to fly now (+ = right turn), or None once the manoeuvre is over.
         bearing_error_rad: the target's bearing minus the heading (+ = target to the left), NaN if
-        unknown. Non-finite samples are skipped (the last command stands)."""
+        unknown; distance_m: how far it is (both in the air mass: TrackingController._air_bearing).
+        Non-finite samples are skipped (the last command stands)."""
         if self.done:
             return None
         da_now = self._deflection()
@@ -77,8 +93,9 @@ class TurnIdentification:
         if self.phase == "lead" and t - self.t_phase >= LEAD_S:
             self.phase, self.t_phase = "first", t
             self.sign = -1.0 if math.isfinite(bearing_error_rad) and bearing_error_rad > 0.0 else 1.0
-        elif self.phase in NEXT and self._settled(t) and (self.phase != "first" or towards
-                                                            or t - self.t_phase >= MAX_STEP_S):
+        elif self.phase in NEXT and self._settled(t) and (self.phase != "first" or towards or not (
+                t - self.t_phase < MAX_STEP_S or self._turning_towards(t, bearing_error_rad, distance_m,
+                                                                                  airspeed_mps))):
             if NEXT[self.phase] == "done":
                 self._finish()
                 return None

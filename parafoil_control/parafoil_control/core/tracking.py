@@ -12,6 +12,7 @@ deflection (TurnRateMap). Until a planned turn excites it, k keeps its prior (a 
 import math
 from dataclasses import dataclass
 
+import numpy as np
 from parafoil_common.core import HeadingCommand, NavFilter, NavState, wrap_pi
 from parafoil_common.core.settings import setting
 from parafoil_common.core.vehicle_scales import VehicleScales
@@ -304,14 +305,30 @@ class TrackingController:
         bearing = math.atan2(target_xy[1] - y, target_xy[0] - x) if finite(x, y) else nav.heading_rad
         return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, bearing, mode="homing")
 
+    @staticmethod
+    def _air_offset(x, y, z, sink_mps, wind, target_xy):
+        """Where the target is in the air mass (ENU m): target - position - the drift the wind gives
+        on the way down (integral of w(z) dz / sink). Flying it spends the least reach; in a
+        strong wind the ground bearing turns with the vehicle's drift, and a turn towards it may
+        never get there."""
+        dx, dy = target_xy[0] - x, target_xy[1] - y
+        if wind is not None and z > 0.0 and sink_mps > 0.1:
+            zs = np.linspace(0.0, z, 21)
+            w = np.asarray(wind(zs), dtype=float)
+            drift = np.trapezoid(w, zs, axis=0) / sink_mps
+            dx, dy = dx - drift[0], dy - drift[1]
+        return float(dx), float(dy)
+
     def _identify(self, nav: NavState, wind=None, target_xy=(0.0, 0.0)):
         """One sample of the identification manoeuvre (guidance outputs wait until it is over)."""
         v, (x, y, z) = nav.velocity_mps, nav.position_m
         w = (0.0, 0.0) if wind is None or not finite(float(z)) else wind(z)
-        bearing_error = wrap_pi(math.atan2(target_xy[1] - y, target_xy[0] - x) - nav.heading_rad) \
-            if finite(float(x), float(y), nav.heading_rad) else math.nan
+        bearing_error, distance = math.nan, math.nan
+        if finite(float(x), float(y), float(z), nav.heading_rad):
+            dx, dy = self._air_offset(x, y, z, -float(v[2]), wind, target_xy)
+            bearing_error, distance = wrap_pi(math.atan2(dy, dx) - nav.heading_rad), math.hypot(dx, dy)
         da = self.identification.command(nav.t, nav.yaw_rate_rps, math.hypot(v[0] - w[0], v[1] - w[1]), -v[2],
-                                         bearing_error)
+                                         bearing_error, distance)
         if da is None:
             self.set_scales(self.identification.result)
             self.identified_new = True
