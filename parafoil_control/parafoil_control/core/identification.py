@@ -1,11 +1,12 @@
 """The identification manoeuvre after canopy opening (issue 14): what the vehicle turns like, so
 that every vehicle-dependent G&C setting can be derived from it (parafoil_common VehicleScales).
 
-A straight second, a step of half the asymmetric travel turning towards the target, held until
-the turn rate settles and the heading is within 30 deg of the target's bearing (however long
-that takes at the settled turn rate: a heavy canopy released facing away from the target in a
-strong wind loses its reach for every second it flies away, and a capped step left it turning back
-after the manoeuvre; a step that does not turn ends after MAX_STEP_S), the same
+A straight second, a step of half the asymmetric travel turning towards the target in the air
+mass, held until the turn rate settles and the heading is within 30 deg of that bearing (however
+long that takes at the settled turn rate: a heavy canopy released facing away from the target in
+a strong wind loses its reach for every second it flies away, and a capped step left it turning
+back after the manoeuvre; a step that does not turn, or a target inside the turn's circle, ends
+it after MAX_STEP_S), the same
 step the other way, held until settled, and straight flight until the turn rate has settled
 again (the glide the guidance then measures is a straight one); then one fit of a first-order turn response
 (fit_turn_response) over the whole record. Both steps are the same size, so the heading comes
@@ -21,7 +22,8 @@ from parafoil_common.core.vehicle_scales import VehicleScales, fit_turn_response
 AMPLITUDE = 0.5        # asymmetric brake of each step, fraction of the travel (normalized)
 LEAD_S = 1.0           # straight flight before the first step (s)
 MIN_STEP_S = 3.0       # each step lasts at least this long (s)
-MAX_STEP_S = 20.0      # a step that never settles (gusts, no authority) ends here (s)
+MAX_STEP_S = 20.0      # a step that never settles (gusts, no authority) ends here (s); the first
+                       # step goes on while it turns towards a target it can face (_turning_towards)
 SETTLED = 0.1          # settled: the mean turn rate over the last third of the step differs from the
                        # middle third's by less than this fraction of the change the step made
 MIN_GAIN_RPS = 1e-3    # a vehicle that does not turn at all is reported with this gain (then a log)
@@ -61,6 +63,14 @@ class TurnIdentification:
             return False
         return distance_m > 2.0 * airspeed_mps / abs(rate) and held < MAX_STEP_S + math.pi / abs(rate)
 
+    def _first_step_done(self, t, bearing_error_rad, distance_m, airspeed_mps):
+        """The first step, once settled, ends facing the target (or with no bearing to face), or
+        after MAX_STEP_S unless it is still turning towards a target it can face."""
+        if not math.isfinite(bearing_error_rad) or abs(bearing_error_rad) < TOWARDS_RAD:
+            return True
+        return t - self.t_phase >= MAX_STEP_S and not self._turning_towards(t, bearing_error_rad, distance_m,
+                                                                            airspeed_mps)
+
     def _settled(self, t):
         held = t - self.t_phase
         if held >= MAX_STEP_S:
@@ -80,7 +90,7 @@ class TurnIdentification:
                 distance_m=math.nan):
         """The asymmetric brake to fly now (+ = right turn), or None once the manoeuvre is over.
         bearing_error_rad: the target's bearing minus the heading (+ = target to the left), NaN if
-        unknown; distance_m: how far it is (both in the air mass: TrackingController._air_bearing).
+        unknown; distance_m: how far it is (both in the air mass: TrackingController._air_offset).
         Non-finite samples are skipped (the last command stands)."""
         if self.done:
             return None
@@ -89,13 +99,11 @@ class TurnIdentification:
             return da_now
         if self.t0 is None:
             self.t0 = self.t_phase = t
-        towards = not math.isfinite(bearing_error_rad) or abs(bearing_error_rad) < TOWARDS_RAD
         if self.phase == "lead" and t - self.t_phase >= LEAD_S:
             self.phase, self.t_phase = "first", t
             self.sign = -1.0 if math.isfinite(bearing_error_rad) and bearing_error_rad > 0.0 else 1.0
-        elif self.phase in NEXT and self._settled(t) and (self.phase != "first" or towards or not (
-                t - self.t_phase < MAX_STEP_S or self._turning_towards(t, bearing_error_rad, distance_m,
-                                                                                  airspeed_mps))):
+        elif self.phase in NEXT and self._settled(t) and (
+                self.phase != "first" or self._first_step_done(t, bearing_error_rad, distance_m, airspeed_mps)):
             if NEXT[self.phase] == "done":
                 self._finish()
                 return None

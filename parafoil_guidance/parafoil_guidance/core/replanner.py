@@ -215,12 +215,13 @@ class Replanner:
             return None
         x, y, z = (float(v) for v in position)
         w = wind(z)
-        air = math.hypot(velocity[0] - w[0], velocity[1] - w[1])
+        va = (velocity[0] - w[0], velocity[1] - w[1])      # horizontal air velocity (known wind)
+        air = math.hypot(*va)
         # the still-air sink: what this sample would sink without the wind gradient it flies in
         # (the plans add the gradient's effect where they know the heading: core/model.py)
         sink = -float(velocity[2])
         if self.s.shear_glide:
-            sink *= float(shear_denominator(np.array([velocity[0] - w[0], velocity[1] - w[1]]), wind, z))
+            sink *= float(shear_denominator(np.array(va), wind, z))
         self.wind_estimator.update(t, velocity[:2], float(heading), w, air if self.airspeed is None else self.airspeed)
         if self.s.estimate_gust:
             air = self.wind_estimator.airspeed_mps
