@@ -1,5 +1,10 @@
-"""Replanner energy margin: the planned time to go against its closed form."""
+"""Replanner: the energy margin's planned time to go against its closed form, and the final
+approach's turn-rate bound against a geometry only the planning bound can fly."""
+import math
+
+import numpy as np
 import pytest
+from parafoil_common.core import WindProfile
 from parafoil_common.core.vehicle_scales import VehicleScales
 from parafoil_guidance.core import DescentModel
 from parafoil_guidance.core.replanner import Replanner, ReplanSettings
@@ -31,3 +36,37 @@ def test_no_margin_in_the_last_seconds():
     r.sink, r.airspeed = 3.0, 6.8
     r.wind_estimator._ms = 4.0
     assert r._planning_sink(20.0, r.derived()) == 3.0     # 6.7 s to go: below the floor
+
+
+def _misaligned_on_final(capped):
+    """A heavy canopy (k 0.115 rad/s, 17 m/s) 15 s from touchdown, heading 40 deg left of the landing
+    heading (east), where only a right turn of 40 deg reaches the target: the path flown backwards from
+    the target at 0.05 rad/s (87 % of the planning bound 0.5 k) puts the start. The final approach's
+    bound (0.2 k) allows 20 deg in those 15 s, the planning bound 49 deg."""
+    k, v, sink, z = 0.115, 17.0, 7.7, 115.0
+    scales = VehicleScales(turn_gain_rps=k, turn_bias_rps=0.0, turn_time_constant_s=0.8, speed_mps=v,
+                           sink_rate_mps=sink, identified_at_s=-100.0)
+    r = Replanner(ReplanSettings(target_heading_rad=0.0, final_approach_replan_cap=capped))
+    r.set_vehicle(scales)
+    t_go = float(DescentModel(z, 1.0, sink).time_at_altitude_s(0.0))
+    assert t_go < r.derived()["final_approach_s"]          # the whole rest is final approach
+    dt = 0.01
+    ts = np.arange(0.0, t_go, dt)
+    psi = np.maximum(math.radians(40.0) - 0.05 * ts, 0.0)   # the feasible heading history, start to end
+    start = -np.array([np.sum(v * np.cos(psi) * dt), np.sum(v * np.sin(psi) * dt)])
+    h0 = float(psi[0])
+    vel = (v * math.cos(h0), v * math.sin(h0), -sink)
+    for i in range(int(r.derived()["filter_tau_s"] / 0.1) + 1):   # the filter settles on the measured glide
+        r.update(0.1 * i, (start[0], start[1], z), vel, h0, WindProfile.calm())
+    return r.plan
+
+
+def test_replans_inside_the_final_approach_steer_with_the_planning_bound():
+    """Inside the final approach a replan keeps the full planning bound: the misaligned canopy still
+    reaches the target and lands on its heading; with the final approach's bound kept (the old
+    behaviour) the same plan turns 20 deg and misses by 50 m."""
+    free = _misaligned_on_final(capped=False)
+    capped = _misaligned_on_final(capped=True)
+    assert free.terminal_miss_m < 1.0
+    assert abs(math.degrees(free.heading[-1])) < 3.0
+    assert capped.terminal_miss_m > 10.0

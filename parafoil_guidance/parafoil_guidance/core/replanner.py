@@ -36,6 +36,9 @@ class ReplanSettings:
                                                "below, so plans line up into the wind", 0.0, 100.0)
     final_approach_turn_fraction: float = setting(0.2, "turn-rate bound on the final approach, fraction of the "
                                                        "identified turn gain", 0.001, 1.0)
+    final_approach_replan_cap: bool = setting(False, "replans made inside the final approach keep its turn-rate "
+                                                     "bound too (false: they steer with the full planning bound; "
+                                                     "the plans before it made the vehicle line up)")
     filter_time_constants: float = setting(7.5, "low-pass time constant of the measured airspeed and sink rate, "
                                                  "in turn time constants", 0.01, 1000.0)
     target_x_m: float = setting(0.0, "target east (m, map)", -1e5, 1e5, in_flight=True)
@@ -191,6 +194,10 @@ class Replanner:
         return self.wind_estimator.planning_wind(wind, z, self.sink, gust=self.s.estimate_gust,
                                                  bias=self.s.estimate_wind_bias)
 
+    def _time_to_go_s(self, z):
+        """Time to touchdown at the filtered sink rate (s)."""
+        return float(DescentModel(z, 1.0, self.sink).time_at_altitude_s(0.0))
+
     def _planning_sink(self, z, d):
         m, t_floor = self.s.time_margin, d["time_margin_floor_s"]
         if self.turn_bounds is not None:
@@ -201,7 +208,7 @@ class Replanner:
                                    max(d["margin_gust_reference_mps"] - lo, 1e-6)))
         if m <= 0.0:
             return self.sink
-        t_rem = float(DescentModel(z, 1.0, self.sink).time_at_altitude_s(0.0))
+        t_rem = self._time_to_go_s(z)
         if t_rem <= t_floor:
             return self.sink
         # t(z) scales as 1 / sink_rate exactly (closed form), so this sets the planned time to go
@@ -244,6 +251,11 @@ class Replanner:
             if math.hypot(x - xr, y - yr) < d["replan_deviation_m"]:
                 return None
         max_rate = d["max_turn_rate_rps"] if self.turn_bounds is None else self.turn_bounds[1]
+        fa_rate = min(d["final_approach_turn_rate_rps"], max_rate)
+        if not self.s.final_approach_replan_cap and self._time_to_go_s(z) <= d["final_approach_s"]:
+            # inside the final approach the bound would cap every remaining step: a vehicle a gust or
+            # the tracking lag left misaligned could no longer reach the target (docs/results.md)
+            fa_rate = max_rate
         try:
             problem = GuidanceProblem(
                 x_m=x, y_m=y, z_m=z, heading_rad=float(heading), target_x_m=self.s.target_x_m,
@@ -256,7 +268,7 @@ class Replanner:
                                 turn_accel=self.s.turn_accel_weight),
                 turn_rate_rps=self.plan.sample(t).turn_rate_rps if self.plan is not None else None,
                 nodes=self.s.nodes, t0_s=float(t), final_approach_s=d["final_approach_s"],
-                final_approach_turn_rate_rps=min(d["final_approach_turn_rate_rps"], max_rate),
+                final_approach_turn_rate_rps=fa_rate,
                 shear_glide=self.s.shear_glide,
                 keep_out=tuple(KeepOutZone(ko.x_m, ko.y_m, ko.radius_m + d["keep_out_margin_m"])
                                for ko in self.keep_out))
