@@ -16,7 +16,7 @@ def _fly(gain_rps, bearing_of, distance_m, tau_s=1.0, dt=0.1):
         da = ident.command(t, rate, 17.0, 7.5, bearing_of(psi), distance_m)
         if da is None:
             break
-        if ident.phase != "first" and first_end is None and ident.phase != "lead":
+        if ident.phase not in ("lead", "first", "face") and first_end is None:   # the turn towards it is over
             first_end = (t, bearing_of(psi))
         rate += (-gain_rps * da - rate) * (1.0 - math.exp(-dt / tau_s))     # + da = right turn
         psi += rate * dt
@@ -25,10 +25,20 @@ def _fly(gain_rps, bearing_of, distance_m, tau_s=1.0, dt=0.1):
 
 
 def test_slow_canopy_faces_a_far_target_before_the_second_step():
-    # 0.06 rad/s at half travel: 170 deg takes ~50 s, longer than MAX_STEP_S
+    # 0.12 rad/s at full travel: 140 deg (170 less the 30-deg window) take ~20 s after the settled
+    # half-travel step, longer than MAX_STEP_S in all
     t_end, bearing_error = _fly(0.12, lambda psi: wrap_pi(math.radians(170.0) - psi), 5000.0)
     assert t_end > identification.LEAD_S + identification.MAX_STEP_S
     assert abs(bearing_error) < identification.TOWARDS_RAD + 0.1
+
+
+def test_the_turn_towards_the_target_uses_all_the_travel(monkeypatch):
+    """The face phase turns at full travel: the 170-deg turn ends in a little over half the time it
+    takes at the step's half travel (the settled half-travel step comes first in both)."""
+    full, _ = _fly(0.12, lambda psi: wrap_pi(math.radians(170.0) - psi), 5000.0)
+    monkeypatch.setattr(identification, "FACE_AMPLITUDE", identification.AMPLITUDE)
+    half, _ = _fly(0.12, lambda psi: wrap_pi(math.radians(170.0) - psi), 5000.0)
+    assert full < 0.65 * half
 
 
 def test_target_inside_the_turn_circle_ends_the_step_at_the_cap():

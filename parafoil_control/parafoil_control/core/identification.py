@@ -2,13 +2,15 @@
 that every vehicle-dependent G&C setting can be derived from it (parafoil_common VehicleScales).
 
 A straight second, a step of half the asymmetric travel turning towards the target in the air
-mass, held until the turn rate settles and the heading is within 30 deg of that bearing (however
-long that takes at the settled turn rate: a heavy canopy released facing away from the target in
-a strong wind loses its reach for every second it flies away, and a capped step left it turning
-back after the manoeuvre; a step that does not turn, or a target inside the turn's circle, ends
-it after MAX_STEP_S), the same
-step the other way, held until settled, and straight flight until the turn rate has settled
-again (the glide the guidance then measures is a straight one); then one fit of a first-order turn response
+mass, held until the turn rate settles; if the heading is not yet within 30 deg of that bearing,
+all the travel until it is ("face": however long that takes at the settled turn rate, since a
+heavy canopy released facing away from the target in a strong wind loses its reach for every
+second it flies away, twice as many at half the rate; a turn that does not turn, or a target
+inside the turn's circle, ends it MAX_STEP_S after the step began), then half the travel again
+until settled ("hold": every brake change of the record stays the size of the steps, so an
+actuator's rate limit weighs in the fitted lag as before), the same step the other way, held
+until settled, and straight flight until the turn rate has settled again (the glide the guidance
+then measures is a straight one); then one fit of a first-order turn response
 (fit_turn_response) over the whole record. Both steps are the same size, so the heading comes
 back near where it started and the speed averages over opposite headings. Amplitudes are
 fractions of the brake travel and the step lengths follow the measured response, so nothing in
@@ -20,6 +22,7 @@ import numpy as np
 from parafoil_common.core.vehicle_scales import VehicleScales, fit_turn_response
 
 AMPLITUDE = 0.5        # asymmetric brake of each step, fraction of the travel (normalized)
+FACE_AMPLITUDE = 1.0   # ... of the turn towards the target between the first step and its hold
 LEAD_S = 1.0           # straight flight before the first step (s)
 MIN_STEP_S = 3.0       # each step lasts at least this long (s)
 MAX_STEP_S = 20.0      # a step that never settles (gusts, no authority) ends here (s); the first
@@ -28,17 +31,18 @@ SETTLED = 0.1          # settled: the mean turn rate over the last third of the 
                        # middle third's by less than this fraction of the change the step made
 MIN_GAIN_RPS = 1e-3    # a vehicle that does not turn at all is reported with this gain (then a log)
 TOWARDS_RAD = math.radians(30.0)   # the first step ends only once the heading is this close to the target
-NEXT = {"first": "second", "second": "recover", "recover": "done"}
+NEXT = {"hold": "second", "second": "recover", "recover": "done"}   # phases that end once settled
 
 
 class TurnIdentification:
     """Brake commands of the manoeuvre, sample by sample; ``result`` once it is over."""
 
     def __init__(self):
-        self.phase = "lead"            # lead -> first -> second -> recover -> done
+        self.phase = "lead"            # lead -> first [-> face -> hold] -> second -> recover -> done
         self.sign = 1.0                # the first step's deflection sign (+ = right turn)
         self.t0 = None
         self.t_phase = None
+        self.t_first = None            # when the first step began: its MAX_STEP_S cap runs from here
         self.samples = []              # (t, da commanded, yaw rate, horizontal airspeed, sink rate)
         self.result: VehicleScales | None = None
         self.rms_residual_rps = math.nan
@@ -56,19 +60,20 @@ class TurnIdentification:
         target lies outside the turn's circle (inside it the bearing turns with the vehicle, and
         circling there costs no reach), and the time to face it at that rate (at most half a
         turn) has not run out yet."""
-        held = t - self.t_phase
-        rate = self._mean(t - min(held / 3.0, 1.0), t)
+        held = t - self.t_first
+        rate = self._mean(t - min((t - self.t_phase) / 3.0, 1.0), t)
         if not all(math.isfinite(v) for v in (rate, bearing_error_rad, distance_m, airspeed_mps)) \
                 or abs(rate) < MIN_GAIN_RPS or rate * bearing_error_rad <= 0.0:
             return False
         return distance_m > 2.0 * airspeed_mps / abs(rate) and held < MAX_STEP_S + math.pi / abs(rate)
 
     def _first_step_done(self, t, bearing_error_rad, distance_m, airspeed_mps):
-        """The first step, once settled, ends facing the target (or with no bearing to face), or
-        after MAX_STEP_S unless it is still turning towards a target it can face."""
+        """The turn towards the target (first step, then face) ends facing the target (or with no
+        bearing to face), or MAX_STEP_S after it began unless it is still turning towards a target it
+        can face."""
         if not math.isfinite(bearing_error_rad) or abs(bearing_error_rad) < TOWARDS_RAD:
             return True
-        return t - self.t_phase >= MAX_STEP_S and not self._turning_towards(t, bearing_error_rad, distance_m,
+        return t - self.t_first >= MAX_STEP_S and not self._turning_towards(t, bearing_error_rad, distance_m,
                                                                             airspeed_mps)
 
     def _settled(self, t):
@@ -83,8 +88,8 @@ class TurnIdentification:
         return abs(w1 - w0) < SETTLED * abs(w1 - before)
 
     def _deflection(self):
-        return {"lead": 0.0, "first": self.sign * AMPLITUDE, "second": -self.sign * AMPLITUDE,
-                "recover": 0.0}[self.phase]
+        return {"lead": 0.0, "first": self.sign * AMPLITUDE, "face": self.sign * FACE_AMPLITUDE,
+                "hold": self.sign * AMPLITUDE, "second": -self.sign * AMPLITUDE, "recover": 0.0}[self.phase]
 
     def command(self, t, yaw_rate_rps, airspeed_mps, sink_rate_mps, bearing_error_rad=math.nan,
                 distance_m=math.nan):
@@ -99,11 +104,17 @@ class TurnIdentification:
             return da_now
         if self.t0 is None:
             self.t0 = self.t_phase = t
+        def facing():
+            return self._first_step_done(t, bearing_error_rad, distance_m, airspeed_mps)
+
         if self.phase == "lead" and t - self.t_phase >= LEAD_S:
-            self.phase, self.t_phase = "first", t
+            self.phase, self.t_phase, self.t_first = "first", t, t
             self.sign = -1.0 if math.isfinite(bearing_error_rad) and bearing_error_rad > 0.0 else 1.0
-        elif self.phase in NEXT and self._settled(t) and (
-                self.phase != "first" or self._first_step_done(t, bearing_error_rad, distance_m, airspeed_mps)):
+        elif self.phase == "first" and self._settled(t):
+            self.phase, self.t_phase = ("second" if facing() else "face"), t
+        elif self.phase == "face" and facing():
+            self.phase, self.t_phase = "hold", t
+        elif self.phase in NEXT and self._settled(t):
             if NEXT[self.phase] == "done":
                 self._finish()
                 return None
