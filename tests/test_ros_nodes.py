@@ -164,9 +164,9 @@ def test_in_flight_parameters_take_effect_and_the_others_are_read_only(ros_conte
     from rclpy.parameter import Parameter
     node = GuidanceNode(context=ros_context)
     try:
-        r = node.set_parameters([Parameter("target_x_m", value=25.0), Parameter("heading_weight", value=50.0)])
+        r = node.set_parameters([Parameter("target_x_m", value=25.0), Parameter("heading_weight_radii", value=0.5)])
         assert all(x.successful for x in r)
-        assert node.guidance.s.target_x_m == 25.0 and node.guidance.s.heading_weight == 50.0
+        assert node.guidance.s.target_x_m == 25.0 and node.guidance.s.heading_weight_radii == 0.5
         assert node.guidance.t_last == -math.inf          # a new target replans at the next sample
         for p in (Parameter("nodes", value=20), Parameter("replan_period_s", value=1.0)):
             (res,) = node.set_parameters([p])

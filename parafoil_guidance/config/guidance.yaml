@@ -18,7 +18,7 @@ parafoil_guidance:
     target_heading_rad: .nan  # landing heading (ENU rad); NaN = into the surface wind [settable in flight]
     fallback_heading_rad: 0.0  # landing heading in calm air when target_heading_rad is NaN (rad)
     miss_weight: 100.0  # SCP cost per m of terminal miss (Weights.miss) [settable in flight]
-    heading_weight: 1000.0  # SCP cost per unit of ||u_N/v_N - e_f||, about per rad of final heading error (Weights.heading) [settable in flight]
+    heading_weight_radii: 0.75  # SCP cost of the final heading error: one radian of it weighs as much as this many min turn radii (airspeed / identified turn gain) of miss (Weights.heading = miss_weight x this x V / k) [settable in flight]
     turn_accel_weight: 0.0  # SCP weight of the integrated turn acceleration; > 0 starts plans from the turn being flown (0 = the paper's cost)
     time_margin: 0.2  # energy margin: plans use this fraction less than the time left, so a headwind gust stays recoverable
     margin_gust_reference: 0.12  # estimated gust RMS, fraction of the airspeed, at which the full margin is kept; NaN = always the full margin

@@ -70,3 +70,14 @@ def test_replans_inside_the_final_approach_steer_with_the_planning_bound():
     assert free.terminal_miss_m < 1.0
     assert abs(math.degrees(free.heading[-1])) < 3.0
     assert capped.terminal_miss_m > 10.0
+
+
+@pytest.mark.parametrize("speed, gain", [(6.8, 0.5), (17.0, 0.115)])
+def test_heading_weight_is_stated_in_turn_radii(speed, gain):
+    """A radian of final heading error weighs heading_weight_radii turn radii of miss on any
+    vehicle: 0.75 x 13.6 m = 10.2 m on a small canopy, 0.75 x 148 m = 111 m on a heavy one."""
+    r = Replanner(ReplanSettings(miss_weight=100.0, heading_weight_radii=0.75))
+    r.set_vehicle(VehicleScales(turn_gain_rps=gain, turn_bias_rps=0.0, turn_time_constant_s=0.5,
+                                speed_mps=speed, sink_rate_mps=3.0))
+    d = r.derived()
+    assert d["heading_weight"] / 100.0 == pytest.approx(0.75 * speed / gain, rel=1e-12)

@@ -48,8 +48,10 @@ class ReplanSettings:
     fallback_heading_rad: float = setting(0.0, "landing heading in calm air when target_heading_rad is NaN (rad)",
                                           -10.0, 10.0)
     miss_weight: float = setting(100.0, "SCP cost per m of terminal miss (Weights.miss)", 1e-3, 1e6, in_flight=True)
-    heading_weight: float = setting(1000.0, "SCP cost per unit of ||u_N/v_N - e_f||, about per rad of final "
-                                            "heading error (Weights.heading)", 0.0, 1e6, in_flight=True)
+    heading_weight_radii: float = setting(0.75, "SCP cost of the final heading error: one radian of it weighs as "
+                                                "much as this many min turn radii (airspeed / identified turn "
+                                                "gain) of miss (Weights.heading = miss_weight x this x V / k)",
+                                          0.0, 1e4, in_flight=True)
     turn_accel_weight: float = setting(0.0, "SCP weight of the integrated turn acceleration; > 0 starts plans "
                                             "from the turn being flown (0 = the paper's cost)", 0.0, 1e7)
     time_margin: float = setting(0.2, "energy margin: plans use this fraction less than the time left, so a "
@@ -129,7 +131,8 @@ class Replanner:
                 else self.s.margin_gust_reference * air,
                 "margin_gust_floor_mps": self.s.margin_gust_floor * air,
                 "time_margin_floor_s": self.s.time_margin_floor_turns / k,
-                "keep_out_margin_m": self.s.keep_out_margin_radii * air / k}
+                "keep_out_margin_m": self.s.keep_out_margin_radii * air / k,
+                "heading_weight": self.s.miss_weight * self.s.heading_weight_radii * air / k}
 
     def describe_derived(self) -> str:
         return ", ".join(f"{n} {v:.4g}" if v is not None else f"{n} none" for n, v in self.derived().items())
@@ -264,7 +267,7 @@ class Replanner:
                 max_turn_rate_rps=max_rate,
                 min_turn_rate_rps=None if self.turn_bounds is None else self.turn_bounds[0],
                 wind=self.planning_wind(wind, z),
-                weights=Weights(miss=self.s.miss_weight, heading=self.s.heading_weight,
+                weights=Weights(miss=self.s.miss_weight, heading=d["heading_weight"],
                                 turn_accel=self.s.turn_accel_weight),
                 turn_rate_rps=self.plan.sample(t).turn_rate_rps if self.plan is not None else None,
                 nodes=self.s.nodes, t0_s=float(t), final_approach_s=d["final_approach_s"],
