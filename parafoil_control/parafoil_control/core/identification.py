@@ -11,8 +11,8 @@ until settled ("hold": every brake change of the record stays the size of the st
 actuator's rate limit weighs in the fitted lag as before), the same step the other way, held
 until settled, and straight flight until the turn rate has settled again (the glide the guidance
 then measures is a straight one); then one fit of a first-order turn response
-(fit_turn_response) over the whole record. Both steps are the same size, so the heading comes
-back near where it started and the speed averages over opposite headings. Amplitudes are
+(fit_turn_response) over the whole record. The two steps are the same size and opposite, so
+the fit sees the same turn either way (the trim turn rate is what differs). Amplitudes are
 fractions of the brake travel and the step lengths follow the measured response, so nothing in
 it belongs to one vehicle: a small canopy settles in about a second, a heavy one in a few.
 """
@@ -56,10 +56,10 @@ class TurnIdentification:
         return float(np.mean(r)) if r else math.nan
 
     def _turning_towards(self, t, bearing_error_rad, distance_m, airspeed_mps):
-        """The first step may go on: it is turning towards the target at a settled rate, the
-        target lies outside the turn's circle (inside it the bearing turns with the vehicle, and
-        circling there costs no reach), and the time to face it at that rate (at most half a
-        turn) has not run out yet."""
+        """The turn towards the target (first step or face) may go on: it turns towards it at a
+        settled rate, the target lies outside the turn's circle (inside it the bearing turns with
+        the vehicle, and circling there costs no reach), and the time to face it at that rate (at
+        most half a turn, from the first step's start) has not run out yet."""
         held = t - self.t_first
         rate = self._mean(t - min((t - self.t_phase) / 3.0, 1.0), t)
         if not all(math.isfinite(v) for v in (rate, bearing_error_rad, distance_m, airspeed_mps)) \
