@@ -8,9 +8,17 @@ current heading and positions are eliminated through the exact discretization
 where W_k is the wind integrated over the step along z(t) and d_k is a defect correction (below).
 Cones, in row order: nonnegative [linearized lower bound n_k . u_k >= v_k - eps_h (M rows),
 eps_h >= 0, eps_h <= eps_max]; SOC(3): terminal miss, terminal heading, speed upper bound
-||u_k|| <= v_k + eps_h (M), heading rate ||u_{k+1} - u_k|| <= rho_k (M), trust region (M).
-Only the lower-bound rows of A and the trust-region/defect entries of b change between
-iterations, so the solver is set up once and updated in place (Clarabel ``update``).
+||u_k|| <= v_k + eps_h (M), heading rate ||u_{k+1} - u_k|| <= rho_k (M); nonnegative: trust
+region |t_k . (u_k - ubar_k)| <= eps_u (2M, t_k perpendicular to n_k), then keep-out and
+one-sided turn rows. Only the lower-bound and trust-region rows of A and the defect entries of
+b change between iterations, so the solver is set up once and updated in place (Clarabel
+``update``).
+
+The trust region bounds the step across the linearization's direction only: along it, the
+lower bound and the speed cone already hold ||u_k|| within [v_k - eps_h, v_k + eps_h] (eps_h <=
+0.02 v), where the paper's ball ||u_k - ubar_k|| <= eps_u (0.35 v) and this strip cover the same
+arc of the speed circle to 1 %. Two linear rows instead of a 3-row cone make a Clarabel solve
+12-18 % cheaper (docs/results.md, session 11).
 
 Differences from the paper, all documented in docs/method.md:
 * heading term alpha2 ||u_N / v_N - e_f||: smallest at the desired heading (erratum), exact penalty;
@@ -224,14 +232,16 @@ class _ConicStructure:
             if j >= 1:
                 add(r + 1, iu[j - 1], ("c", 1.0))
                 add(r + 2, iu[j - 1] + 1, ("c", 1.0))
+        # trust region (nonnegative rows, after the cones above): the step across the
+        # linearization's direction, |t_k . (u_k - ubar_k)| <= eps_u with t_k = perp(n_k)
         self.r_tr = self.r_rate + 3 * M
         for k in range(M):
-            r = self.r_tr + 3 * k
-            add(r + 1, iu[k], ("c", -1.0))
-            add(r + 2, iu[k] + 1, ("c", -1.0))
-        # keep-out (nonnegative rows, after the cones above): zone z, node k = 1..M:
+            for side in (0, 1):
+                add(self.r_tr + 2 * k + side, iu[k], ("trx", k, side))
+                add(self.r_tr + 2 * k + side, iu[k] + 1, ("try", k, side))
+        # keep-out (nonnegative rows): zone z, node k = 1..M:
         # n_zk . (p_k - c_z) + s_z >= R_zk, with p_k = base_k + sum_i<=k B_ki u_i (exact discretization)
-        self.r_ko = self.r_tr + 3 * M
+        self.r_ko = self.r_tr + 2 * M
         for z in range(zones):
             for k in range(1, M + 1):
                 r = self.r_ko + z * M + (k - 1)
@@ -268,20 +278,20 @@ class _ConicStructure:
         self.beta_k = np.array([t[1] for t in tags if t[0] == "beta"])
         self.idx_head = np.array([i for i, t in enumerate(tags) if t[0] == "head"])
         self.pos_lbx, self.pos_lby = csc_pos[self.idx_lbx], csc_pos[self.idx_lby]   # change per iteration
-        self.tr_rows = self.r_tr + 3 * np.arange(M)
-        self.cones = [clarabel.NonnegativeConeT(M + 2)] + [clarabel.SecondOrderConeT(3)] * (2 + 3 * M)
+        self.pos_trx = csc_pos[np.array([i for i, t in enumerate(tags) if t[0] == "trx"])]
+        self.pos_try = csc_pos[np.array([i for i, t in enumerate(tags) if t[0] == "try"])]
+        # one nonnegative cone for the rows after the SOCs: trust region, keep-out, one-sided turns
+        self.cones = ([clarabel.NonnegativeConeT(M + 2)] + [clarabel.SecondOrderConeT(3)] * (2 + 2 * M)
+                      + [clarabel.NonnegativeConeT(self.m - self.r_tr)])
         if one_sided:
             turn = [(i, t) for i, t in enumerate(tags) if t[0] in ("ta", "tb")]
             self.pos_turn = csc_pos[np.array([i for i, _ in turn])]
             self.turn_is_a = np.array([t[0] == "ta" for _, t in turn])
             self.turn_k, self.turn_d, self.turn_side = (np.array([t[j] for _, t in turn]) for j in (1, 2, 3))
         if zones:
-            self.cones.append(clarabel.NonnegativeConeT(zones * (M + 1)))
             ko = [(i, t) for i, t in enumerate(tags) if t[0] == "ko"]
             self.pos_ko = csc_pos[np.array([i for i, _ in ko])]
             self.ko_z, self.ko_k, self.ko_i, self.ko_d = (np.array([t[j] for _, t in ko]) for j in (1, 2, 3, 4))
-        if one_sided:
-            self.cones.append(clarabel.NonnegativeConeT(2 * M))
         # P: tridiagonal blocks over u (upper triangle)
         prow, pcol = [], []
         for k in range(M):
@@ -480,6 +490,9 @@ class ScpGuidance:
         data = A_plan.copy()
         data[cs.pos_lbx] = -nhat[:, 0]
         data[cs.pos_lby] = -nhat[:, 1]
+        # trust-region rows +-t . u <= eps_u +- t . ubar, t = perp(n) = (-n_y, n_x), in (+, -) pairs
+        data[cs.pos_trx] = np.column_stack([-nhat[:, 1], nhat[:, 1]]).ravel()
+        data[cs.pos_try] = np.column_stack([nhat[:, 0], -nhat[:, 0]]).ravel()
         return data
 
     def _b_plan(self, cs, problem, d, disc, u0, e_f):
@@ -492,16 +505,17 @@ class ScpGuidance:
         b[cs.r_speed + 3 * np.arange(M)] = disc.v[1:]
         b[cs.r_rate + 3 * np.arange(M)] = d["rho"]
         b[cs.r_rate + 1:cs.r_rate + 3] = -u0
-        b[cs.tr_rows] = problem.trust_region_mps
+        b[cs.r_tr:cs.r_tr + 2 * M] = problem.trust_region_mps
         return b
 
     @staticmethod
-    def _b_iteration(cs, b_plan, miss_const, defect, ubar):
+    def _b_iteration(cs, b_plan, miss_const, defect, ubar, nhat):
         b = b_plan.copy()
         start, fixed_input, target = miss_const      # (kept in the original summation order)
         b[cs.r_miss + 1:cs.r_miss + 3] = start + defect.sum(0) + fixed_input - target
-        b[cs.tr_rows + 1] = -ubar[1:, 0]
-        b[cs.tr_rows + 2] = -ubar[1:, 1]
+        tu = nhat[:, 0] * ubar[1:, 1] - nhat[:, 1] * ubar[1:, 0]     # t . ubar (0 unless ||ubar|| ~ 0)
+        b[cs.r_tr:cs.r_tr + 2 * cs.M:2] += tu
+        b[cs.r_tr + 1:cs.r_tr + 2 * cs.M:2] -= tu
         return b
 
     # ------------------------------------------------------------- feasible
@@ -738,7 +752,7 @@ class ScpGuidance:
             air = disc.air_displacement(psi) if air_psi is None else air_psi
             defect = air - 0.5 * disc.dt[:, None] * (ubar[:-1] + ubar[1:])
             A_data = self._A_iteration(cs, A_plan, nhat)
-            b = self._b_iteration(cs, b_plan, miss_const, defect, ubar)
+            b = self._b_iteration(cs, b_plan, miss_const, defect, ubar, nhat)
             if cs.zones:
                 A_data[cs.pos_ko], ko_b = self._keep_out_rows(cs, d["ko"], disc, pos_lin, defect, u0, d["beta"][0])
                 b[cs.r_ko:cs.r_ko + cs.zones * cs.M] = ko_b.ravel()
