@@ -8,7 +8,7 @@ along z(t), same 8-point quadrature), cost alpha1 ||p_N - p_f|| + alpha2 ||e(psi
 sum_k c_k ||v_k+1 e(psi_k+1) - v_k e(psi_k)||^2, constraint |psi_k+1 - psi_k| <= psidot_max dt_k.
 IPOPT is started from the SCP solution and from a straight-line guess; the better local optimum
 is the reference. Prints the ratio distribution (converged SCP plans, and all) and one JSON line.
-Usage: python parafoil_guidance/benchmarks/optimality.py [cases=20]
+Usage: python parafoil_guidance/benchmarks/optimality.py [cases=20] [seed=11] [nodes: the replanner's]
 """
 import json
 import os
@@ -77,12 +77,14 @@ def nlp_cost(problem, psi0_guesses, reach=False):
     return best
 
 
-def main(cases=20, seed=11):
+def main(cases=20, seed=11, nodes=None):
+    from parafoil_guidance.core import ReplanSettings
+    nodes = nodes or ReplanSettings().nodes
     rng = np.random.default_rng(seed)
     g = ScpGuidance()
     ratios, conv = [], []
     for _ in range(cases):
-        p = random_problem(rng)
+        p = random_problem(rng, nodes=nodes)
         plan = g.solve(p)
         straight = np.full(p.nodes, p.heading_rad)
         ref = nlp_cost(p, [plan.heading, straight], reach=plan.terminal_miss_m < 0.05)
@@ -93,7 +95,8 @@ def main(cases=20, seed=11):
               f"miss {plan.terminal_miss_m:8.2f} m  converged {plan.converged}", flush=True)
     r, c = np.array(ratios), np.array(conv)
     ok = np.isfinite(r)
-    res = {"cases": cases, "reference_solved": int(ok.sum()), "reference_failed": int(cases - ok.sum()),
+    res = {"cases": cases, "seed": seed, "nodes": nodes, "reference_solved": int(ok.sum()),
+           "reference_failed": int(cases - ok.sum()),
            "scp_converged": int(c.sum())}
     # the issue's check is on converged SCP plans; plans stopped by the iteration cap are listed apart
     for name, sel in (("converged", ok & c), ("all", ok)):
@@ -111,4 +114,5 @@ def main(cases=20, seed=11):
 
 
 if __name__ == "__main__":
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else 20)
+    args = [int(a) for a in sys.argv[1:4]]
+    main(*args)

@@ -5,10 +5,10 @@ Vehicle speeds: the public SCP implementation's 18.5 m/s / 7.9 m/s, 0.2187 rad/s
 import numpy as np
 from parafoil_common.core import WindProfile
 
-from .problem import GuidanceProblem
+from .problem import DEFAULT_NODES, GuidanceProblem
 
 
-def random_problem(rng: np.random.Generator, nodes=40, airspeed_mps=18.5, sink_rate_mps=7.9,
+def random_problem(rng: np.random.Generator, nodes=DEFAULT_NODES, airspeed_mps=18.5, sink_rate_mps=7.9,
                    max_turn_rate_rps=0.2187, distance_m=(300.0, 3000.0), altitude_m=(300.0, 1500.0),
                    wind_mps=(0.0, 8.0)):
     dist = rng.uniform(*distance_m)

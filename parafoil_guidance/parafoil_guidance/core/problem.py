@@ -2,7 +2,7 @@
 
 JSON layout (the `plan` command's --problem file), ENU metres, radians, heading CCW from east:
 {"initial": {"x","y","z","heading"}, "target": {"x","y","heading"}, "airspeed_mps", "sink_rate_mps",
- "max_turn_rate_rps", "wind": {"altitude_m", "east_mps", "north_mps"}, "nodes" (40),
+ "max_turn_rate_rps", "wind": {"altitude_m", "east_mps", "north_mps"}, "nodes" (30),
  "final_altitude_m" (0), optional "weights": {"miss","heading","eps_h","turn_accel","keep_out"}, "eps_h",
  "eps_u", "keep_out": [{"x", "y", "radius_m"}, ...] (circular keep-out zones, ENU m)}.
 """
@@ -19,6 +19,11 @@ FINAL_APPROACH_TURN_RATE_RPS = 0.1
 # Sanity bounds of a problem (physical plausibility and solver size, not tuning): a value outside
 # them is an input error, not a plan. Nodes: the replanner's parameter range.
 NODES_RANGE = (3, 200)
+# Default node count N. With the exact discretization every plan is flown as planned at any N;
+# N only limits how finely the heading can change. The paper found no gain beyond 40 nodes; here
+# 30 give the same plan cost as 40 against N = 120, for a 25 % cheaper subproblem
+# (benchmarks/node_count.py, docs/results.md).
+DEFAULT_NODES = 30
 MAX_AIRSPEED_MPS = 100.0
 MAX_SINK_RATE_MPS = 50.0
 MAX_TURN_RATE_RPS = 3.0
@@ -121,7 +126,7 @@ class GuidanceProblem:
     sink_rate_mps: float
     max_turn_rate_rps: float
     wind: WindProfile = field(default_factory=WindProfile.calm)
-    nodes: int = 40
+    nodes: int = DEFAULT_NODES
     final_altitude_m: float = 0.0
     t0_s: float = 0.0
     weights: Weights = field(default_factory=Weights)
@@ -265,7 +270,7 @@ class GuidanceProblem:
                 raise ProblemError(f"missing field 'wind.{e.args[0]}'") from None
             except (TypeError, ValueError) as e:
                 raise ProblemError(str(e)) from None
-        nodes = d.get("nodes", 40)
+        nodes = d.get("nodes", DEFAULT_NODES)
         if isinstance(nodes, bool) or not isinstance(nodes, int):
             raise ProblemError(f"field 'nodes' must be an integer (got {nodes!r})")
         w = d.get("weights") or {}

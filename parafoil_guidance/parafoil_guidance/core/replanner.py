@@ -11,7 +11,7 @@ from parafoil_common.core.timebase import TIME_TOLERANCE_S
 from parafoil_common.core.vehicle_scales import VehicleScales
 
 from .model import DescentModel, shear_denominator
-from .problem import GuidanceProblem, KeepOutZone, ProblemError, Weights
+from .problem import DEFAULT_NODES, NODES_RANGE, GuidanceProblem, KeepOutZone, ProblemError, Weights
 from .scp import Plan, ScpGuidance, ScpSettings
 from .wind_estimator import WindEstimator, WindEstimatorSettings
 
@@ -28,7 +28,8 @@ class ReplanSettings:
     authority_fraction: float = setting(0.5, "plans turn at most this fraction of the identified turn gain (the "
                                              "rest is the controller's feedback room); after a brake jam, of the "
                                              "authority the controller reports left", 0.05, 1.0)
-    nodes: int = setting(40, "SCP nodes N (the paper: about 40 suffice)", 3, 200)
+    nodes: int = setting(DEFAULT_NODES, "SCP nodes N (the paper: no gain beyond 40; 30 plan as well "
+                                        "with the exact discretization)", *NODES_RANGE)
     warm_max_iterations: int = setting(12, "a warm replan stops after this many SCP iterations; the next replan "
                                            "continues from it (real-time iteration)", 1, 200)
     final_approach_turns: float = setting(2.0, "final approach: the last this-many 1 / k of a plan (the time to "
