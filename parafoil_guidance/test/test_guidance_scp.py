@@ -260,3 +260,45 @@ def test_plans_start_from_the_turn_being_flown_with_a_turn_acceleration_weight()
     # at 40 nodes and weight 10 the plan turning the other way costs 0.32 against 1.30)
     assert all(gap < gaps[0] for gap in gaps[1:]), gaps
     assert gaps[-1] < 0.3 * gaps[0], gaps
+
+
+def test_trust_region_rows_are_left_out_only_where_they_cannot_bind():
+    """With the default slack (0.02 v) the lower bound and the speed cone hold each step within
+    sqrt(4 v eps + 4 eps^2) = 0.29 v of its linearization point, inside the 0.35 v trust region, so
+    its rows are left out. Checked against the iterates: with the rows forced in, no step moves
+    further than that bound. A smaller trust region keeps its rows, and they bind."""
+    import dataclasses
+
+    from parafoil_guidance.core.scp import _Discretization
+    rng = np.random.default_rng(21)
+    for trust_fraction in (None, 0.1):
+        for _ in range(4):
+            p = random_problem(rng)
+            if trust_fraction is not None:
+                p = dataclasses.replace(p, eps_u_mps=trust_fraction * p.airspeed_mps)
+            disc = _Discretization(p)
+            g = ScpGuidance()
+            assert g._trust_region_redundant(p, disc) == (trust_fraction is None)
+            g._trust_region_redundant = lambda *_: False          # rows in: measure the steps
+            ubars, moved = [], []
+            b_iteration, solve_conic = g._b_iteration, g._solve_conic
+
+            def b_iter(cs, b_plan, miss_const, defect, ubar, nhat, _f=b_iteration, ubars=ubars):
+                ubars.append(ubar[1:].copy())
+                return _f(cs, b_plan, miss_const, defect, ubar, nhat)
+
+            def conic(key, cs, *args, _f=solve_conic, ubars=ubars, moved=moved):
+                sol, s = _f(key, cs, *args)
+                u = np.asarray(sol.x)[:2 * cs.M].reshape(cs.M, 2)
+                moved.append(float(np.linalg.norm(u - ubars[-1], axis=1).max()))
+                return sol, s
+
+            g._b_iteration, g._solve_conic = b_iter, conic
+            check_plan(p, g.solve(p))
+            eps = p.speed_slack_mps
+            bound = math.sqrt(4.0 * float(disc.v.max()) * eps + 4.0 * eps * eps)
+            if trust_fraction is None:
+                assert max(moved) <= bound + 1e-6 < p.trust_region_mps
+            else:
+                assert bound > p.trust_region_mps
+                assert p.trust_region_mps * 0.9 <= max(moved) <= bound + 1e-6

@@ -15,10 +15,11 @@ b change between iterations, so the solver is set up once and updated in place (
 ``update``).
 
 The trust region bounds the step across the linearization's direction only: along it, the
-lower bound and the speed cone already hold ||u_k|| within [v_k - eps_h, v_k + eps_h] (eps_h <=
-0.02 v), where the paper's ball ||u_k - ubar_k|| <= eps_u (0.35 v) and this strip cover the same
-arc of the speed circle to 1 %. Two linear rows instead of a 3-row cone make a Clarabel solve
-12-18 % cheaper (docs/results.md, session 11).
+lower bound and the speed cone already hold ||u_k|| within [v_k - eps_h, v_k + eps_h]. Those two
+alone keep every step within sqrt(4 v_k eps + 4 eps^2) of its linearization point (eps the
+phase-1 slack): with the defaults (slack 0.02 v, trust region 0.35 v) that is 0.29 v, so the
+trust region cannot bind and its rows are left out (`_trust_region_redundant`), which makes a
+Clarabel solve ~25 % cheaper. A problem with a smaller eps_u or a larger eps_h keeps them.
 
 Differences from the paper, all documented in docs/method.md:
 * heading term alpha2 ||u_N / v_N - e_f||: smallest at the desired heading (erratum), exact penalty;
@@ -186,8 +187,9 @@ class _Discretization:
 class _ConicStructure:
     """Sparsity pattern and cones for N nodes; values are filled per plan / iteration."""
 
-    def __init__(self, nodes, band=1, zones=0, one_sided=False):
+    def __init__(self, nodes, band=1, zones=0, one_sided=False, trust=True):
         M = nodes - 1
+        self.trust = trust
         self.band = band   # P couples u_k with u_k+1 (turn rate), and u_k+2 with a turn-acceleration term
         self.M = M
         self.zones = zones
@@ -235,13 +237,13 @@ class _ConicStructure:
         # trust region (nonnegative rows, after the cones above): the step across the
         # linearization's direction, |t_k . (u_k - ubar_k)| <= eps_u with t_k = perp(n_k)
         self.r_tr = self.r_rate + 3 * M
-        for k in range(M):
+        for k in range(M if trust else 0):
             for side in (0, 1):
                 add(self.r_tr + 2 * k + side, iu[k], ("trx", k, side))
                 add(self.r_tr + 2 * k + side, iu[k] + 1, ("try", k, side))
         # keep-out (nonnegative rows): zone z, node k = 1..M:
         # n_zk . (p_k - c_z) + s_z >= R_zk, with p_k = base_k + sum_i<=k B_ki u_i (exact discretization)
-        self.r_ko = self.r_tr + 2 * M
+        self.r_ko = self.r_tr + (2 * M if trust else 0)
         for z in range(zones):
             for k in range(1, M + 1):
                 r = self.r_ko + z * M + (k - 1)
@@ -278,11 +280,12 @@ class _ConicStructure:
         self.beta_k = np.array([t[1] for t in tags if t[0] == "beta"])
         self.idx_head = np.array([i for i, t in enumerate(tags) if t[0] == "head"])
         self.pos_lbx, self.pos_lby = csc_pos[self.idx_lbx], csc_pos[self.idx_lby]   # change per iteration
-        self.pos_trx = csc_pos[np.array([i for i, t in enumerate(tags) if t[0] == "trx"])]
-        self.pos_try = csc_pos[np.array([i for i, t in enumerate(tags) if t[0] == "try"])]
+        self.pos_trx = csc_pos[np.array([i for i, t in enumerate(tags) if t[0] == "trx"], dtype=int)]
+        self.pos_try = csc_pos[np.array([i for i, t in enumerate(tags) if t[0] == "try"], dtype=int)]
         # one nonnegative cone for the rows after the SOCs: trust region, keep-out, one-sided turns
-        self.cones = ([clarabel.NonnegativeConeT(M + 2)] + [clarabel.SecondOrderConeT(3)] * (2 + 2 * M)
-                      + [clarabel.NonnegativeConeT(self.m - self.r_tr)])
+        self.cones = [clarabel.NonnegativeConeT(M + 2)] + [clarabel.SecondOrderConeT(3)] * (2 + 2 * M)
+        if self.m > self.r_tr:
+            self.cones.append(clarabel.NonnegativeConeT(self.m - self.r_tr))
         if one_sided:
             turn = [(i, t) for i, t in enumerate(tags) if t[0] in ("ta", "tb")]
             self.pos_turn = csc_pos[np.array([i for i, _ in turn])]
@@ -348,15 +351,27 @@ class ScpGuidance:
         self._held = {}          # per solver: the A and b data it holds (for partial updates)
         self._P_current = None   # the solver that holds the current plan's P (P is constant within a plan)
 
-    def _structure(self, nodes, band=1, zones=0, one_sided=False):
-        key = (nodes, band, zones, one_sided)
+    def _structure(self, nodes, band=1, zones=0, one_sided=False, trust=True):
+        key = (nodes, band, zones, one_sided, trust)
         if key not in self._structs:
             self._structs[key] = _ConicStructure(*key)
         return self._structs[key]
 
-    def _problem_structure(self, problem):
+    def _problem_structure(self, problem, disc=None):
+        """The problem's pattern; with disc, without the trust-region rows when they cannot bind."""
         return self._structure(problem.nodes, 2 if problem.weights.turn_accel > 0 else 1, len(problem.keep_out),
-                               problem.min_turn_rate_rps is not None)
+                               problem.min_turn_rate_rps is not None,
+                               disc is None or not self._trust_region_redundant(problem, disc))
+
+    @staticmethod
+    def _trust_region_redundant(problem, disc):
+        """True when the lower bound and the speed cone alone keep every step within the trust
+        region: they hold u_k in the lens n_k . u_k >= v_k - eps, ||u_k|| <= v_k + eps, whose
+        points lie within 2 sqrt(v_k eps) across n_k and 2 eps along it of any linearization
+        point ubar_k in the same band, so ||u_k - ubar_k||^2 <= 4 v_k eps + 4 eps^2 (eps <= the
+        phase-1 slack). With the defaults (slack 0.02 v, trust region 0.35 v) that is 0.29 v."""
+        eps = problem.speed_slack_mps
+        return problem.trust_region_mps ** 2 >= 4.0 * float(disc.v.max()) * eps + 4.0 * eps * eps
 
     # ------------------------------------------------------------------ data
     def _plan_data(self, problem, disc, cs):
@@ -490,6 +505,8 @@ class ScpGuidance:
         data = A_plan.copy()
         data[cs.pos_lbx] = -nhat[:, 0]
         data[cs.pos_lby] = -nhat[:, 1]
+        if not cs.trust:
+            return data
         # trust-region rows +-t . u <= eps_u +- t . ubar, t = perp(n) = (-n_y, n_x), in (+, -) pairs
         data[cs.pos_trx] = np.column_stack([-nhat[:, 1], nhat[:, 1]]).ravel()
         data[cs.pos_try] = np.column_stack([nhat[:, 0], -nhat[:, 0]]).ravel()
@@ -505,7 +522,8 @@ class ScpGuidance:
         b[cs.r_speed + 3 * np.arange(M)] = disc.v[1:]
         b[cs.r_rate + 3 * np.arange(M)] = d["rho"]
         b[cs.r_rate + 1:cs.r_rate + 3] = -u0
-        b[cs.r_tr:cs.r_tr + 2 * M] = problem.trust_region_mps
+        if cs.trust:
+            b[cs.r_tr:cs.r_tr + 2 * M] = problem.trust_region_mps
         return b
 
     @staticmethod
@@ -513,6 +531,8 @@ class ScpGuidance:
         b = b_plan.copy()
         start, fixed_input, target = miss_const      # (kept in the original summation order)
         b[cs.r_miss + 1:cs.r_miss + 3] = start + defect.sum(0) + fixed_input - target
+        if not cs.trust:
+            return b
         tu = nhat[:, 0] * ubar[1:, 1] - nhat[:, 1] * ubar[1:, 0]     # t . ubar (0 unless ||ubar|| ~ 0)
         b[cs.r_tr:cs.r_tr + 2 * cs.M:2] += tu
         b[cs.r_tr + 1:cs.r_tr + 2 * cs.M:2] -= tu
@@ -699,7 +719,7 @@ class ScpGuidance:
         st = self.settings
         budget_s = st.time_budget_s if time_budget_s is None else time_budget_s
         disc = _Discretization(problem)
-        cs = self._problem_structure(problem)
+        cs = self._problem_structure(problem, disc)
         d = self._plan_data(problem, disc, cs)
         psi_f = problem.target_heading_rad
         e_f = np.array([math.cos(psi_f), math.sin(psi_f)]) if psi_f is not None else np.zeros(2)
@@ -736,7 +756,7 @@ class ScpGuidance:
         cost_prev = best_cost
         status, iter_times = "max_iterations", []
         air_psi = None
-        key = (problem.nodes, cs.band, cs.zones, cs.one_sided)
+        key = (problem.nodes, cs.band, cs.zones, cs.one_sided, cs.trust)
         settled = lambda a, b: abs(a - b) <= st.rel_tol * abs(b) + st.abs_tol  # noqa: E731
         self._P_current = None   # a new plan: its P must be handed to the solver once
         for it in range(self._iteration_cap(max_iterations)):
