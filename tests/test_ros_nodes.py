@@ -171,7 +171,8 @@ def test_in_flight_parameters_take_effect_and_the_others_are_read_only(ros_conte
         for p in (Parameter("nodes", value=20), Parameter("replan_period_s", value=1.0)):
             (res,) = node.set_parameters([p])
             assert not res.successful and "read-only" in res.reason
-        assert node.guidance.s.nodes == 40
+        from parafoil_guidance.core.problem import DEFAULT_NODES
+        assert node.guidance.s.nodes == DEFAULT_NODES     # unchanged by the refused set
         (res,) = node.set_parameters([Parameter("miss_weight", value=-1.0)])   # outside its range
         assert not res.successful and node.guidance.s.miss_weight == 100.0
         (res,) = node.set_parameters([Parameter("target_heading_rad", value=float("nan"))])
