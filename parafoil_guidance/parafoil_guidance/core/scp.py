@@ -357,11 +357,11 @@ class ScpGuidance:
             self._structs[key] = _ConicStructure(*key)
         return self._structs[key]
 
-    def _problem_structure(self, problem, disc=None):
-        """The problem's pattern; with disc, without the trust-region rows when they cannot bind."""
+    def _problem_structure(self, problem, disc):
+        """The problem's pattern, the one its solves use: without the trust-region rows when they
+        cannot bind."""
         return self._structure(problem.nodes, 2 if problem.weights.turn_accel > 0 else 1, len(problem.keep_out),
-                               problem.min_turn_rate_rps is not None,
-                               disc is None or not self._trust_region_redundant(problem, disc))
+                               problem.min_turn_rate_rps is not None, not self._trust_region_redundant(problem, disc))
 
     @staticmethod
     def _trust_region_redundant(problem, disc):
@@ -666,7 +666,7 @@ class ScpGuidance:
         if not target_in_keep_out(problem):
             return 0.0
         disc = _Discretization(problem)
-        ko = self._keep_out_data(problem, disc, self._problem_structure(problem))
+        ko = self._keep_out_data(problem, disc, self._problem_structure(problem, disc))
         return float(np.max(ko["node_radius"][:, -1] - np.hypot(*(ko["centre"] - disc.target).T)))
 
     def _ranked_starts(self, problem, warm_start=None):
@@ -680,7 +680,7 @@ class ScpGuidance:
         noise-free default-campaign flights (7 with a multi-start) the median and p95 are the
         same either way."""
         disc = _Discretization(problem)
-        d = self._plan_data(problem, disc, self._problem_structure(problem))
+        d = self._plan_data(problem, disc, self._problem_structure(problem, disc))
         psi_f = problem.target_heading_rad
         e_f = np.array([math.cos(psi_f), math.sin(psi_f)]) if psi_f is not None else np.zeros(2)
         guesses = [guess_headings(disc, problem.heading_rad, psi_f, pattern, sign) for pattern, sign in FAMILIES]
