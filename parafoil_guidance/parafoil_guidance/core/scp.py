@@ -189,6 +189,7 @@ class _ConicStructure:
 
     def __init__(self, nodes, band=1, zones=0, one_sided=False, trust=True):
         M = nodes - 1
+        self.key = (nodes, band, zones, one_sided, trust)   # the planner's cache key (structure and solver)
         self.trust = trust
         self.band = band   # P couples u_k with u_k+1 (turn rate), and u_k+2 with a turn-acceleration term
         self.M = M
@@ -756,7 +757,7 @@ class ScpGuidance:
         cost_prev = best_cost
         status, iter_times = "max_iterations", []
         air_psi = None
-        key = (problem.nodes, cs.band, cs.zones, cs.one_sided, cs.trust)
+        key = cs.key
         settled = lambda a, b: abs(a - b) <= st.rel_tol * abs(b) + st.abs_tol  # noqa: E731
         self._P_current = None   # a new plan: its P must be handed to the solver once
         for it in range(self._iteration_cap(max_iterations)):
