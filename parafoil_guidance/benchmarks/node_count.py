@@ -12,6 +12,7 @@ Prints one line per N and ends with one JSON line.
 Usage: python parafoil_guidance/benchmarks/node_count.py [--cases 60] [--nodes 20 30 40 60 120]
 """
 import argparse
+import dataclasses
 import json
 import os
 import sys
@@ -36,7 +37,6 @@ def main():
     cost, miss, ms, it, conv = ({n: [] for n in nodes} for _ in range(5))
     rng = np.random.default_rng(args.seed)
     base = [random_problem(rng, nodes=ref_n) for _ in range(args.cases)]
-    import dataclasses
     for n in nodes:
         g.solve(dataclasses.replace(base[0], nodes=n))      # solver set-up (one-off, excluded)
         for p in base:
