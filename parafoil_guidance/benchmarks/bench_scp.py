@@ -11,6 +11,9 @@ Prints per-route timings and ends with one JSON line. Routes, all on the same ca
              time, and how many plans stay out and still reach the target
   fresh    : the `plan` command's cold solve, the first plan in a fresh process (solver set-up
              included), on the first --fresh-cases cases
+  in-flight: the warm replan capped as in flight (ReplanSettings.warm_max_iterations), on the
+             cases whose cold plan reaches the target: its cost against the cold plan's (the tail
+             of an optimal plan is optimal for what is left, so about 1 or less is right)
 The naive route is timed on a subset (it is ~20x slower) with the same cases and iteration
 counts as the fast route, so the ratio compares like with like. The shared machine is noisy:
 the cold and warm routes run --repeat times and each figure is the best repeat's (timeit's rule:
@@ -157,13 +160,20 @@ def main():
         if free.terminal_miss_m <= 1.0 and excess_path_m(_Discretization(p)) > (math.pi - 2.0) * q.keep_out[0].radius_m:
             ko_affordable += 1
             ko_reach += plan.keep_out_intrusion_m == 0.0 and plan.terminal_miss_m <= 1.0
+    cap = ReplanSettings().warm_max_iterations
+    capped = [g.solve(replan_problem(p, plan, 2.0), warm_start=plan, max_iterations=cap).cost / plan.cost
+              for p, plan in zip(problems, plans) if plan.terminal_miss_m <= 1.0]
     fresh = [fresh_process_solve_ms(p) for p in problems[:args.fresh_cases]]
     ms = lambda a, q=50: float(np.percentile(np.asarray(a) * 1e3, q)) if len(a) else float("nan")  # noqa: E731
     res = {
         "cases": len(problems), "nodes": nodes, "repeat": args.repeat,
         "per_iteration_ms_median": ms(per_iter), "cold_ms_median": ms(cold), "cold_ms_p99": ms(cold, 99),
         "warm_ms_median": ms(warm), "iterations_median": float(np.median(iters)), "iterations_max": int(max(iters)),
-        "warm_iterations_median": float(np.median(warm_iters)), "converged_fraction": conv / len(problems),
+        "warm_iterations_median": float(np.median(warm_iters)),
+        "warm_iterations_p90": float(np.percentile(warm_iters, 90)), "converged_fraction": conv / len(problems),
+        "in_flight_warm_cap": cap, "in_flight_reaching_cases": len(capped),
+        "in_flight_warm_cost_ratio_median": float(np.median(capped)) if capped else None,
+        "in_flight_warm_cost_ratio_p90": float(np.percentile(capped, 90)) if capped else None,
         "multi_start_fraction": float(np.mean(np.asarray(starts) > 1)),
         "naive_cases": nsub, "naive_ms_median": ms(naive_t), "fast_ms_median_same_cases": ms(fast_t),
         "naive_over_fast_ratio": float(np.median(np.asarray(naive_t) / np.asarray(fast_t))) if nsub else float("nan"),
@@ -176,7 +186,10 @@ def main():
     print(f"cold plan: median {res['cold_ms_median']:.1f} ms, p99 {res['cold_ms_p99']:.1f} ms (targets 10 / 40 ms); "
           f"multi-start on {res['multi_start_fraction']:.0%} of the cases")
     print(f"warm replan: median {res['warm_ms_median']:.1f} ms (target <= 3 ms), iterations "
-          f"median {res['warm_iterations_median']}")
+          f"median {res['warm_iterations_median']}, p90 {res['warm_iterations_p90']:.1f}")
+    if capped:
+        print(f"in-flight warm replan (<= {cap} iterations), {len(capped)} reaching cases: cost / cold plan "
+              f"median {res['in_flight_warm_cost_ratio_median']:.4f}, p90 {res['in_flight_warm_cost_ratio_p90']:.4f}")
     print(f"iterations: median {res['iterations_median']}, max {res['iterations_max']}")
     print(f"naive (CVXPY rebuilt each iteration) / fast: {res['naive_over_fast_ratio']:.1f}x on {nsub} cases")
     print(f"keep-out: {ko_ok}/{len(ko_t)} plans stay out; where the detour is affordable, {ko_reach}/{ko_affordable} "

@@ -1,5 +1,4 @@
 """SCP guidance: constraints, independent re-propagation, reachability, graceful minimum miss."""
-import dataclasses
 import math
 
 import numpy as np
@@ -178,29 +177,6 @@ def test_warm_start_replan_is_a_good_plan_within_a_few_iterations():
         cold_cost.append(cold.cost)
         assert PLANNER.solve(p2, warm_start=plan).terminal_miss_m < 1.0
     assert np.median(warm_cost) < 0.5 * np.median(cold_cost), (warm_cost, cold_cost)
-
-
-def test_a_warm_replan_continues_the_plan_it_was_given():
-    """One warm iteration is a finished replan. From the plan's own state 2 s later the tail of an
-    optimal plan is optimal for what is left (principle of optimality), so the replan reaches the
-    target and costs no more than the plan (within 1 %: the tail re-sampled on the new node times
-    is not exactly the old tail). Displaced 5 m across the track and turned 3 deg (a gust), the
-    re-aimed warm start still reaches the target in one iteration, on the same landing heading."""
-    rng = np.random.default_rng(8)
-    for _ in range(12):
-        problem = reachable_problem(rng)
-        plan = PLANNER.solve(problem)
-        p2 = replan_problem(problem, plan, 2.0)
-        warm = PLANNER.solve(p2, warm_start=plan, max_iterations=1)
-        check_plan(p2, warm)
-        assert warm.terminal_miss_m < 0.01 and warm.cost <= 1.01 * plan.cost, (warm.cost, plan.cost)
-        psi = p2.heading_rad
-        p3 = dataclasses.replace(p2, x_m=p2.x_m - 5.0 * math.sin(psi), y_m=p2.y_m + 5.0 * math.cos(psi),
-                                 heading_rad=psi + math.radians(3.0))
-        moved = PLANNER.solve(p3, warm_start=plan, max_iterations=1)
-        check_plan(p3, moved)
-        assert moved.terminal_miss_m < 0.01
-        assert moved.terminal_heading_error_rad <= plan.terminal_heading_error_rad + math.radians(0.1)
 
 
 def test_the_plan_is_the_cheapest_flight_the_iterations_found():

@@ -602,40 +602,6 @@ class ScpGuidance:
         # keep the tail of the old plan shape if the new horizon is longer (hold last heading)
         return self._limited(disc, guess, problem.heading_rad, shrink=0.999)
 
-    def _reaimed(self, problem, disc, d, e_f, psi, cost, pos, miss, steps=3, max_step_rad=0.3):
-        """A warm start re-aimed at the target. The previous plan re-sampled on the new node times
-        is not the flight it planned (heading linear between other nodes): on the 83 reachable
-        bench_scp.py cases it ends 3.6 m from the target (median; up to 19 m) after 2 s flown exactly
-        along it, and phase 2, whose slack penalty prices every heading change, takes many
-        iterations to win that back (p90 32). Gauss-Newton on the terminal position: the least-norm
-        heading change dpsi_1..N with J dpsi = target - p_N (J: the flown end's derivative in the node
-        headings, heading linear in t between nodes), at most max_step_rad per node (linearization),
-        through the turn-rate limiter, kept only while the flown cost falls.
-        Returns (psi, cost, pos, miss)."""
-        tau = GL_NODES[None, :]
-        for _ in range(steps):
-            if miss <= 1e-3:
-                break
-            ang = psi[:-1, None] + wrap_pi(np.diff(psi))[:, None] * tau
-            J = np.zeros((2, len(psi)))
-            for row, de in ((0, -disc.vq_w * np.sin(ang)), (1, disc.vq_w * np.cos(ang))):   # d e(ang) / d ang
-                J[row, :-1] += (de * (1.0 - tau)).sum(1)
-                J[row, 1:] += (de * tau).sum(1)
-            # nodes 1 .. N-1 (the landing heading kept: phase 2 would crawl it back at a few 1e-4
-            # rad per iteration); straight flight gives rank 1, hence the pseudo-inverse
-            delta = np.linalg.pinv(J[:, 1:-1], rcond=1e-9) @ (disc.target - pos[-1])
-            big = np.abs(delta).max()
-            if big > max_step_rad:
-                delta *= max_step_rad / big
-            cand = psi.copy()
-            cand[1:-1] += delta
-            cand = self._limited(disc, cand, problem.heading_rad, wrap=False, shrink=0.999)
-            c, p, m = self._true_cost(problem, disc, d, cand, e_f)
-            if c >= cost:
-                break
-            psi, cost, pos, miss = cand, c, p, m
-        return psi, cost, pos, miss
-
     # ------------------------------------------------------------------ solve
     def solve(self, problem: GuidanceProblem, warm_start: Plan | None = None,
               max_iterations: int | None = None) -> Plan:
@@ -764,11 +730,8 @@ class ScpGuidance:
 
         psi = (self.initial_headings(problem, disc, warm_start, turn_sign) if initial_psi is None
                else np.asarray(initial_psi, dtype=float))
-        best_cost, best_pos, best_miss = self._true_cost(problem, disc, d, psi, e_f)
-        if warm_start is not None and initial_psi is None:
-            psi, best_cost, best_pos, best_miss = self._reaimed(problem, disc, d, e_f, psi, best_cost, best_pos,
-                                                                best_miss)
         ubar = disc.v[:, None] * disc.unit(psi)
+        best_cost, best_pos, best_miss = self._true_cost(problem, disc, d, psi, e_f)
         best_psi = psi.copy()
         pos_lin = best_pos      # flown path of the current iterate: the keep-out linearization point
 
@@ -830,10 +793,10 @@ class ScpGuidance:
             air_psi = disc.air_displacement(psi)   # reused by the next iteration's defect
             cost, pos, miss = self._true_cost(problem, disc, d, psi, e_f, air_psi)
             pos_lin = pos
-            # the plan is the best flight seen, in either phase: a phase-2 iterate can fly worse than
-            # the one before it (its convex model credits heading changes the flight does not get),
-            # and a warm replan capped at a few iterations would hand the controller a plan worse than
-            # its warm start (see _reaimed)
+            # the plan is the cheapest flight seen, in either phase: a phase-2 iterate can fly worse
+            # than the one before it (its convex model is exact only to first order in the heading
+            # change), and a warm replan capped at a few iterations then handed the controller a plan
+            # worse than its own warm start
             if cost <= best_cost:
                 best_cost, best_pos, best_miss, best_psi = cost, pos, miss, psi.copy()
             iter_times.append(time.perf_counter() - ti)
