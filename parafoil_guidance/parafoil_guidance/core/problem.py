@@ -2,7 +2,7 @@
 
 JSON layout (the `plan` command's --problem file), ENU metres, radians, heading CCW from east:
 {"initial": {"x","y","z","heading"}, "target": {"x","y","heading"}, "airspeed_mps", "sink_rate_mps",
- "max_turn_rate_rps", "wind": {"altitude_m", "east_mps", "north_mps"}, "nodes" (30),
+ "max_turn_rate_rps", "wind": {"altitude_m", "east_mps", "north_mps"}, "nodes" (35),
  "final_altitude_m" (0), optional "weights": {"miss","heading","eps_h","turn_accel","keep_out"}, "eps_h",
  "eps_u", "keep_out": [{"x", "y", "radius_m"}, ...] (circular keep-out zones, ENU m)}.
 """
@@ -20,10 +20,11 @@ FINAL_APPROACH_TURN_RATE_RPS = 0.1
 # them is an input error, not a plan. Nodes: the replanner's parameter range.
 NODES_RANGE = (3, 200)
 # Default node count N. With the exact discretization every plan is flown as planned at any N;
-# N only limits how finely the heading can change. The paper found no gain beyond 40 nodes; here
-# 30 give the same plan cost as 40 against N = 120, for a 25 % cheaper subproblem
-# (benchmarks/node_count.py, docs/results.md).
-DEFAULT_NODES = 30
+# N only limits how finely the heading can change. The paper found no gain beyond 40 nodes. Open
+# loop 30 already give the plan cost of 40 against N = 120 (benchmarks/node_count.py), but closed
+# loop the Snowflake lands 0.3-0.4 m worse with 30 than with 35 or 40 (1200 seeds); 35 land as 40
+# did and keep the speed targets of bench_scp.py (docs/results.md).
+DEFAULT_NODES = 35
 MAX_AIRSPEED_MPS = 100.0
 MAX_SINK_RATE_MPS = 50.0
 MAX_TURN_RATE_RPS = 3.0

@@ -28,8 +28,8 @@ class ReplanSettings:
     authority_fraction: float = setting(0.5, "plans turn at most this fraction of the identified turn gain (the "
                                              "rest is the controller's feedback room); after a brake jam, of the "
                                              "authority the controller reports left", 0.05, 1.0)
-    nodes: int = setting(DEFAULT_NODES, "SCP nodes N (the paper: no gain beyond 40; 30 plan as well "
-                                        "with the exact discretization)", *NODES_RANGE)
+    nodes: int = setting(DEFAULT_NODES, "SCP nodes N (the paper: no gain beyond 40; fewer plan as well "
+                                        "open loop but land worse: docs/results.md)", *NODES_RANGE)
     warm_max_iterations: int = setting(12, "a warm replan stops after this many SCP iterations; the next replan "
                                            "continues from it (real-time iteration)", 1, 200)
     final_approach_turns: float = setting(2.0, "final approach: the last this-many 1 / k of a plan (the time to "
