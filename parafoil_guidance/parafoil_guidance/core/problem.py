@@ -21,9 +21,9 @@ FINAL_APPROACH_TURN_RATE_RPS = 0.1
 NODES_RANGE = (3, 200)
 # Default node count N. With the exact discretization every plan is flown as planned at any N;
 # N only limits how finely the heading can change. The paper found no gain beyond 40 nodes. Open
-# loop 30 already give the plan cost of 40 against N = 120 (benchmarks/node_count.py), but closed
-# loop the Snowflake lands 0.3-0.4 m worse with 30 than with 35 or 40 (1200 seeds); 35 land as 40
-# did and keep the speed targets of bench_scp.py (docs/results.md).
+# loop fewer nodes already plan as well (benchmarks/node_count.py), but the closed loop lands
+# measurably worse with 30 (why is not known: not the warm replans' iteration cap); 35 land as 40
+# do and stay within the speed targets of bench_scp.py (the campaigns: docs/results.md).
 DEFAULT_NODES = 35
 MAX_AIRSPEED_MPS = 100.0
 MAX_SINK_RATE_MPS = 50.0
