@@ -38,7 +38,7 @@ def current_gust_run(scn):
     def observe(t, nav, replanner, sim):
         est = replanner.wind_estimator
         if est.x is not None:
-            est.x[1:] = sim.wind.gust_enu[:2]
+            est.x[2:] = sim.wind.gust_enu[:2]
 
     return run(scn, observer=observe)
 

@@ -64,3 +64,61 @@ def test_planning_wind_holds_the_bias_and_decays_the_rest_of_the_gust():
         w = est.planning_wind(profile, z0, sink, gust=gust, bias=bias)
         np.testing.assert_allclose(w(alt) - profile(alt), offset, atol=1e-9)
     assert est.planning_wind(profile, z0, sink, gust=False, bias=False) is profile
+
+
+def crabbing_flight(est, gust, crab_full_rad, turn_gain=0.12, airspeed=17.0, seconds=300.0, turn_fraction=True):
+    """A canopy turning at half its turn gain, one way then the other, whose air velocity lags the heading by
+    crab_full_rad * omega / k (the 6-DOF plant's crab in turns), in a steady gust."""
+    w_profile = np.array([3.0, 1.0])
+    for k in range(int(seconds * 10)):
+        t = 0.1 * k
+        omega = 0.5 * turn_gain * (1.0 if (t % 120.0) < 60.0 else -1.0)
+        psi = 0.3 + _weave_heading(t, turn_gain)
+        track = psi + crab_full_rad * omega / turn_gain
+        vg = airspeed * np.array([math.cos(track), math.sin(track)]) + w_profile + gust
+        est.update(t, vg, psi, w_profile, airspeed if est.airspeed_mps is None else est.airspeed_mps,
+                   turn_fraction=omega / turn_gain if turn_fraction else None)
+    return est
+
+
+def _weave_heading(t, turn_gain):
+    """Heading of a weave: +0.5 k for 60 s, -0.5 k for 60 s (the integral of the crabbing_flight rate)."""
+    period, rate = 120.0, 0.5 * turn_gain
+    n, r = divmod(t, period)
+    return rate * (r if r <= period / 2 else period - r)
+
+
+@pytest.mark.parametrize("airspeed, turn_gain, gust", [(6.6, 0.5, (0.0, 0.0)), (6.6, 0.5, (1.0, -0.5)),
+                                                       (17.0, 0.12, (0.0, 0.0))])
+def test_the_crab_in_turns_is_not_taken_for_a_gust(airspeed, turn_gain, gust):
+    """Air velocity 0.2 rad behind the heading at a full-authority turn, turning at half of it (a small
+    and a heavy canopy): the crab-aware filter finds the gust, the crab and the airspeed; without
+    the yaw rate the same flight's lateral crab velocity (V x 0.1 rad) is taken for a gust."""
+    est = crabbing_flight(WindEstimator(), np.array(gust), -0.2, turn_gain=turn_gain, airspeed=airspeed)
+    np.testing.assert_allclose(est.gust_mps, gust, atol=0.05)
+    assert est.crab_rad == pytest.approx(-0.2, abs=0.01)
+    assert est.airspeed_mps == pytest.approx(airspeed, rel=0.005)
+    blind = crabbing_flight(WindEstimator(), np.array(gust), -0.2, turn_gain=turn_gain, airspeed=airspeed,
+                            turn_fraction=False)
+    assert np.hypot(*(blind.gust_mps - gust)) > 0.05 * airspeed
+
+
+def test_the_airspeed_follows_the_density_on_the_way_down():
+    """A steady glide keeps its dynamic pressure: V(z) = V0 sqrt(rho(z0) / rho(z)) (the guidance's
+    own density law, parafoil_guidance.core.atmosphere). Descending 1200 m at 7.9 m/s in still air,
+    turning, the estimate at the ground is the airspeed there; a constant-airspeed filter is left
+    at the value of the upper air."""
+    from parafoil_guidance.core.atmosphere import density_kgpm3
+    rho0 = float(density_kgpm3(1200.0))
+    est = WindEstimator()
+    for k in range(int(150.0 * 10)):
+        t = 0.1 * k
+        z = 1200.0 - 7.9 * t
+        v = 18.0 * math.sqrt(rho0 / float(density_kgpm3(z)))
+        psi = 0.3 + 0.06 * t
+        vg = v * np.array([math.cos(psi), math.sin(psi)])
+        est.update(t, vg, psi, np.zeros(2), 18.0 if est.airspeed_mps is None else est.airspeed_mps, z_m=z)
+    v_end = 18.0 * math.sqrt(rho0 / float(density_kgpm3(z)))
+    assert v_end < 0.95 * 18.0            # the air thickened: 5 % slower at the ground
+    assert est.airspeed_mps == pytest.approx(v_end, rel=0.005)
+    assert np.hypot(*est.gust_mps) < 0.1

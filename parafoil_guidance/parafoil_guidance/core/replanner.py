@@ -177,7 +177,7 @@ class Replanner:
             self.last_error = f"no replanning: {mode.replace('_', ' ')}"
             return None
         return self.update(nav.t, nav.position_m, nav.velocity_mps, nav.heading_rad, wind,
-                           force=self.nav_filter.fix_returned)
+                           force=self.nav_filter.fix_returned, yaw_rate_rps=nav.yaw_rate_rps)
 
     def _filter(self, t, airspeed, sink):
         """Low-pass of the measured airspeed and sink rate, at the identified vehicle's lag (it
@@ -218,8 +218,9 @@ class Replanner:
         # t(z) scales as 1 / sink_rate exactly (closed form), so this sets the planned time to go
         return self.sink * t_rem / (t_floor + (t_rem - t_floor) * (1.0 - m))
 
-    def update(self, t, position, velocity, heading, wind, force=False):
-        """Feed one navigation sample; returns a new Plan when one was made, else None."""
+    def update(self, t, position, velocity, heading, wind, force=False, yaw_rate_rps=None):
+        """Feed one navigation sample; returns a new Plan when one was made, else None. yaw_rate_rps:
+        the measured yaw rate (the gust estimator's crab term, once the turn gain is identified)."""
         vals = [t, *position, *velocity, heading]
         if not all(math.isfinite(float(v)) for v in vals):
             self.last_error = "non-finite navigation sample ignored"
@@ -233,7 +234,11 @@ class Replanner:
         sink = -float(velocity[2])
         if self.s.shear_glide:
             sink *= float(shear_denominator(np.array(va), wind, z))
-        self.wind_estimator.update(t, velocity[:2], float(heading), w, air if self.airspeed is None else self.airspeed)
+        turn_fraction = None
+        if self.scales is not None and yaw_rate_rps is not None:
+            turn_fraction = float(yaw_rate_rps) / self.scales.turn_gain_rps
+        self.wind_estimator.update(t, velocity[:2], float(heading), w, air if self.airspeed is None else self.airspeed,
+                                   z_m=z, turn_fraction=turn_fraction)
         if self.s.estimate_gust:
             air = self.wind_estimator.airspeed_mps
         if air > 0.5 and sink > 0.1 and self.scales is not None:

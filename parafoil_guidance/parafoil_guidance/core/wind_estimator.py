@@ -2,18 +2,30 @@
 
 The guidance knows a mean profile w(z). Turbulence adds a gust g that stays correlated for tens
 of seconds near the ground (Dryden: L_u / V ~ 20-40 s below 100 m, MIL-F-8785C), long enough to
-matter for the last replans. With GPS ground velocity v_g and heading psi,
+matter for the last replans. With GPS ground velocity v_g, heading psi and yaw rate omega,
 
-    v_g - w(z) = V_a [cos psi, sin psi] + g + noise,
+    v_g - w(z) = V_a(z) [cos(psi + beta(omega)), sin(psi + beta(omega))] + g + noise,
 
-is linear in the state s = [V_a, g_e, g_n] (airspeed, gust east, gust north): a 3-state Kalman
-filter, V_a a slow random walk, g a first-order Gauss-Markov process (the Dryden u/v bands'
-low-pass, time constant tau). Straight flight alone cannot separate V_a from the along-heading
-gust; turns make it observable and the priors split the rest (slow = airspeed, fast = gust).
-No aerodynamic coefficient is needed. Samples are averaged over `update_period_s` before each
-filter update: heading noise sits in the regressor (errors in variables), which biases the
-airspeed low by ~V sigma_psi^2 per update; averaging 10 samples and updating 10x less often cuts
-that bias 100x (measured: 1 deg heading noise at 10 Hz drifted V_a by -3 m/s in 200 s before).
+with two things a parafoil does that a point mass does not:
+- V_a(z) = V_ref sqrt(rho(z_ref) / rho(z)): a steady glide keeps its dynamic pressure, so the
+  airspeed falls as the air thickens (the paper's own model, Sec. 2; about 6 % from 1200 m to the
+  ground). The state is V_ref, the airspeed at the density of the first sample: a random walk
+  then only has to follow the brake trim, and the airspeed the planner gets is the one at the
+  vehicle's altitude, not one a slow filter is still bringing down.
+- beta(omega) = beta_full omega / k: in a turn the canopy points into the turn and the air
+  velocity lags the heading (the 6-DOF plant crabs 5-9 deg at half the turn authority on both
+  bundled vehicles, in still air). Without the term the crab is a lateral velocity the filter
+  can only call a gust: 1-1.7 m/s of gust estimated in still air on the heavy canopy, planned as
+  wind. beta_full (the crab at the full turn rate k, the identified turn gain) is a slow state.
+An extended Kalman filter on s = [V_ref, beta_full, g_e, g_n] (the air velocity points along
+psi + beta: the model is linearized at each prediction), V_ref a slow random walk, g a first-order
+Gauss-Markov process (the Dryden u/v bands' low-pass, time constant tau). Straight flight alone
+cannot separate V_a from the along-heading gust; turns make it observable and the priors split
+the rest (slow = airspeed, fast = gust). No aerodynamic coefficient is needed. Samples are
+averaged over `update_period_s` before each filter update: heading noise sits in the regressor
+(errors in variables), which biases the airspeed low by ~V sigma_psi^2 per update; averaging 10
+samples and updating 10x less often cuts that bias 100x (measured: 1 deg heading noise at 10 Hz
+drifted V_a by -3 m/s in 200 s before).
 
 For planning, the predicted gust decays as exp(-dt / tau) along the plan's time of flight, and
 its slow average (the forecast error) can be held instead: ``planning_wind`` returns a
@@ -26,6 +38,8 @@ import numpy as np
 from parafoil_common.core import WindProfile
 from parafoil_common.core.settings import setting
 from parafoil_common.core.timebase import TIME_TOLERANCE_S
+
+from .atmosphere import density_kgpm3
 
 
 @dataclass
@@ -41,6 +55,9 @@ class WindEstimatorSettings:
                                            "turns, GNSS noise", 0.0001, 2.0)
     airspeed_prior_std: float = setting(0.15, "airspeed prior std, fraction of the first airspeed guess",
                                         0.0001, 5.0)
+    crab_prior_rad: float = setting(0.3, "prior std of the crab angle at a full-authority turn (air velocity minus "
+                                         "heading; the bundled 6-DOF vehicles: 0.2-0.3 rad) (rad)", 0.0, 1.5)
+    crab_walk_per_sqrt_s: float = setting(0.002, "random walk of that crab angle (rad/sqrt(s))", 0.0, 1.0)
     max_gust_mps: float = setting(5.0, "clamp of the gust estimate: a larger 'gust' is a fault, not wind (m/s)",
                                   0.0, 100.0)
     update_period_s: float = setting(1.0, "samples are averaged over this window, then one update (s)", 0.0, 60.0)
@@ -55,7 +72,9 @@ class WindEstimator:
         self.x = None          # [V_a, g_e, g_n]
         self.P = None
         self.t = None
-        self._acc = None       # [sum d_e, sum d_n, sum cos, sum sin, count, first t]
+        self._acc = None       # [sum d_e, sum d_n, sum cos, sum sin, count, first t, sum z, sum omega/k, n z]
+        self.z_ref = None      # altitude of the first sample: V_ref is the airspeed at its density (m)
+        self.z = None          # altitude of the last update (m)
         # running mean square of the gust estimate (m^2/s^2); starts at the prior sigma^2: assume
         # turbulent air until the flight shows otherwise (the conservative side for the margin)
         self._ms = self.s.gust_sigma_mps ** 2
@@ -63,7 +82,7 @@ class WindEstimator:
 
     @property
     def gust_mps(self):
-        return np.zeros(2) if self.x is None else self.x[1:].copy()
+        return np.zeros(2) if self.x is None else self.x[2:].copy()
 
     @property
     def bias_mps(self):
@@ -82,59 +101,92 @@ class WindEstimator:
 
     @property
     def airspeed_mps(self):
-        return None if self.x is None else float(self.x[0])
+        """Horizontal airspeed at the altitude of the last update (m/s)."""
+        return None if self.x is None else float(self.x[0]) * self._density_scale(self.z)
 
-    def update(self, t, ground_velocity_en, heading_rad, profile_wind_en, airspeed_guess_mps):
-        """One navigation sample. Non-finite input is ignored (returns False)."""
+    @property
+    def crab_rad(self):
+        """Estimated crab angle at a full-authority turn (air velocity minus heading, rad)."""
+        return 0.0 if self.x is None else float(self.x[1])
+
+    def _density_scale(self, z_m):
+        """V_a(z) / V_ref: sqrt(rho(z_ref) / rho(z)), 1 without altitudes."""
+        if z_m is None or self.z_ref is None:
+            return 1.0
+        return math.sqrt(float(density_kgpm3(self.z_ref)) / float(density_kgpm3(z_m)))
+
+    def update(self, t, ground_velocity_en, heading_rad, profile_wind_en, airspeed_guess_mps, z_m=None,
+               turn_fraction=None):
+        """One navigation sample. Non-finite input is ignored (returns False). z_m: altitude (the
+        airspeed's density scaling; None: held constant); turn_fraction: the measured yaw rate over
+        the identified turn gain, omega / k (the crab regressor; None: not modelled)."""
         vals = (t, *ground_velocity_en, heading_rad, *profile_wind_en, airspeed_guess_mps)
         if not all(math.isfinite(float(v)) for v in vals):
             return False
+        z_ok = z_m is not None and math.isfinite(float(z_m))
+        w_ok = turn_fraction is not None and math.isfinite(float(turn_fraction))
         d = np.asarray(ground_velocity_en, float)[:2] - np.asarray(profile_wind_en, float)[:2]
         if self._acc is None:
-            self._acc = [0.0, 0.0, 0.0, 0.0, 0, t]
+            self._acc = [0.0, 0.0, 0.0, 0.0, 0, t, 0.0, 0.0, 0]
         a = self._acc
         a[0] += d[0]
         a[1] += d[1]
         a[2] += math.cos(heading_rad)
         a[3] += math.sin(heading_rad)
         a[4] += 1
+        a[6] += float(z_m) if z_ok else 0.0
+        a[7] += float(turn_fraction) if w_ok else 0.0
+        a[8] += 1 if z_ok else 0
         if self.x is not None and t - a[5] < self.s.update_period_s - TIME_TOLERANCE_S:
             return True
         self._acc = None
         n = a[4]
-        return self._kalman(t, np.array([a[0] / n, a[1] / n]), math.atan2(a[3], a[2]), airspeed_guess_mps)
+        z = a[6] / a[8] if a[8] else None
+        return self._kalman(t, np.array([a[0] / n, a[1] / n]), math.atan2(a[3], a[2]), airspeed_guess_mps, z,
+                            a[7] / n)
 
-    def _kalman(self, t, d, heading_rad, airspeed_guess_mps):
+    def _kalman(self, t, d, heading_rad, airspeed_guess_mps, z_m=None, turn_fraction=0.0):
         s = self.s
         if self.x is None:
-            self.x = np.array([float(airspeed_guess_mps), 0.0, 0.0])
+            self.z_ref = self.z = z_m
+            self.x = np.array([float(airspeed_guess_mps), 0.0, 0.0, 0.0])
             self.v_scale = max(float(airspeed_guess_mps), 0.5)   # the speed the fractions are of (m/s)
-            self.P = np.diag([(s.airspeed_prior_std * self.v_scale) ** 2, s.gust_sigma_mps ** 2, s.gust_sigma_mps ** 2])
+            self.P = np.diag([(s.airspeed_prior_std * self.v_scale) ** 2, s.crab_prior_rad ** 2,
+                              s.gust_sigma_mps ** 2, s.gust_sigma_mps ** 2])
             self.t = t
+        if z_m is not None and self.z_ref is None:
+            # altitudes arrive after the first samples: V_ref is the airspeed at this density
+            self.z_ref = z_m
+        self.z = z_m if z_m is not None else self.z
         dt = min(max(t - self.t, 0.0), 5.0)
         self.t = t
-        # predict: V_a random walk, gust Gauss-Markov (exact discretization)
+        # predict: V_ref and the crab random walks, gust Gauss-Markov (exact discretization)
         a = math.exp(-dt / self.gust_tau_s)
-        F = np.diag([1.0, a, a])
-        Q = np.diag([(s.airspeed_walk_per_sqrt_s * self.v_scale) ** 2 * dt, s.gust_sigma_mps ** 2 * (1 - a * a),
-                     s.gust_sigma_mps ** 2 * (1 - a * a)])
+        F = np.diag([1.0, 1.0, a, a])
+        Q = np.diag([(s.airspeed_walk_per_sqrt_s * self.v_scale) ** 2 * dt, s.crab_walk_per_sqrt_s ** 2 * dt,
+                     s.gust_sigma_mps ** 2 * (1 - a * a), s.gust_sigma_mps ** 2 * (1 - a * a)])
         self.x = F @ self.x
         self.P = F @ self.P @ F.T + Q
-        c, sn = math.cos(heading_rad), math.sin(heading_rad)
-        H = np.array([[c, 1.0, 0.0], [sn, 0.0, 1.0]])
-        y = d - H @ self.x
+        # the air velocity points along heading + crab: h(x) = V_ref k [cos th, sin th] + g, th = psi +
+        # beta_full omega / k, linearized at the prediction (extended Kalman filter)
+        k = self._density_scale(self.z)
+        th = heading_rad + float(self.x[1]) * turn_fraction
+        c, sn = math.cos(th), math.sin(th)
+        v = float(self.x[0]) * k
+        H = np.array([[k * c, -v * turn_fraction * sn, 1.0, 0.0], [k * sn, v * turn_fraction * c, 0.0, 1.0]])
+        y = d - (v * np.array([c, sn]) + self.x[2:])
         S = H @ self.P @ H.T + np.eye(2) * (s.measurement_std * self.v_scale) ** 2
         K = self.P @ H.T @ np.linalg.inv(S)
         self.x = self.x + K @ y
-        self.P = (np.eye(3) - K @ H) @ self.P
+        self.P = (np.eye(4) - K @ H) @ self.P
         self.P = 0.5 * (self.P + self.P.T)
-        g = self.x[1:]
+        g = self.x[2:]
         n = float(np.hypot(*g))
         if n > s.max_gust_mps:
-            self.x[1:] *= s.max_gust_mps / n
+            self.x[2:] *= s.max_gust_mps / n
         b = 1.0 - math.exp(-dt / s.rms_tau_s)
-        self._ms += b * (float(self.x[1] ** 2 + self.x[2] ** 2) - self._ms)
-        self._bias += (1.0 - math.exp(-dt / s.bias_tau_s)) * (self.x[1:] - self._bias)
+        self._ms += b * (float(self.x[2] ** 2 + self.x[3] ** 2) - self._ms)
+        self._bias += (1.0 - math.exp(-dt / s.bias_tau_s)) * (self.x[2:] - self._bias)
         return True
 
     def planning_wind(self, profile: WindProfile, z_m, sink_rate_mps, gust=True, bias=False):
