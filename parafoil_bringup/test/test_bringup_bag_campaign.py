@@ -6,6 +6,7 @@ import pytest
 import yaml
 from parafoil_bringup.core.bag import BagError, message_definition, read_bag
 from parafoil_bringup.core.campaign import CampaignError, load_campaign, scenario
+from parafoil_common.core.vehicle_scales import VehicleScales
 
 CONFIG = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "config")
 
@@ -77,6 +78,20 @@ def test_default_campaign_file_is_the_default():
 def test_campaign_validation(bad, msg):
     with pytest.raises(CampaignError, match=msg):
         load_campaign(overrides=bad)
+
+
+def test_campaign_overrides_fly_as_checked():
+    """NaN for a setting whose None has a meaning (none_as_nan) flies as None, as a ROS parameter
+    does: margin_gust_reference NaN is "always the full margin", and the replanner keeps it."""
+    from parafoil_guidance.core.replanner import Replanner, ReplanSettings
+    scn = scenario(load_campaign(overrides={"replan": {"margin_gust_reference": float("nan"), "nodes": 30}}), 0, "scp")
+    assert scn.replan == {"margin_gust_reference": None, "nodes": 30}
+    r = Replanner(ReplanSettings(**scn.replan))
+    r.set_vehicle(VehicleScales(turn_gain_rps=0.5, turn_bias_rps=0.0, turn_time_constant_s=0.5, speed_mps=7.0,
+                                sink_rate_mps=3.0, identified_at_s=0.0))
+    r.airspeed, r.sink = 7.0, 3.0
+    r.wind_estimator._ms = 0.0        # calm air: only an "always the full margin" setting keeps a margin
+    assert r._planning_sink(300.0, r.derived()) > 3.0
 
 
 def test_scenarios_depend_on_the_seed_only_and_respect_the_ranges():

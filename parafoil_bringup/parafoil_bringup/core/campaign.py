@@ -105,9 +105,13 @@ def load_campaign(path=None, overrides=None):
         if not isinstance(cfg[k], dict):
             raise CampaignError(f"{k} must be a mapping")
         try:
-            settings_from_dict(settings, cfg[k], where=f"{k}: ")
+            checked = settings_from_dict(settings, cfg[k], where=f"{k}: ")
         except SettingsError as e:
             raise CampaignError(str(e)) from e
+        # the checked values fly, not the file's: a NaN meaning "none" (none_as_nan) becomes None, as
+        # a ROS parameter does (the raw NaN turned margin_gust_reference's "always the full margin"
+        # into no margin at all)
+        cfg[k] = {name: getattr(checked, name) for name in cfg[k]}
     return cfg
 
 
