@@ -12,8 +12,7 @@ parafoil_guidance:
     final_approach_turns: 2.0  # final approach: the last this-many 1 / k of a plan (the time to turn 1 rad at full deflection) fly at the lower turn-rate bound below, so plans line up into the wind
     final_approach_turn_fraction: 0.2  # turn-rate bound on the final approach, fraction of the identified turn gain
     final_approach_replan_cap: false  # replans made inside the final approach keep its turn-rate bound too (false: they steer with the full planning bound; the plans before it made the vehicle line up)
-    filter_time_constants: 7.5  # the first plan after the identification waits this many turn time constants of glide measurement, and the airspeed and sink average is never shorter
-    glide_average_gust_times: 5.0  # the measured airspeed and sink rate (density-normalized) are averaged over this many gust correlation times (the gust estimator's L / V): a gust swings the glide for that long
+    filter_time_constants: 7.5  # low-pass time constant of the measured airspeed and sink rate, in turn time constants
     target_x_m: 0.0  # target east (m, map) [settable in flight]
     target_y_m: 0.0  # target north (m, map) [settable in flight]
     target_heading_rad: .nan  # landing heading (ENU rad); NaN = into the surface wind [settable in flight]

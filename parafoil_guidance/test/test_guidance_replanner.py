@@ -81,26 +81,3 @@ def test_heading_weight_is_stated_in_turn_radii(speed, gain):
                                 speed_mps=speed, sink_rate_mps=3.0))
     d = r.derived()
     assert d["heading_weight"] / 100.0 == pytest.approx(0.75 * speed / gain, rel=1e-12)
-
-
-def test_the_glide_average_follows_the_density_and_not_the_gust_swings():
-    """The planned airspeed and sink: a steady glide keeps its dynamic pressure, V and w both scale
-    as 1 / sqrt(rho(z)) (the guidance's density law); on top of it the measured sink swings +-8 %
-    with a gust's period (what a heavy canopy's does in light turbulence). After 100 s of descent the
-    replanner's glide is the still-glide value at the current altitude within 0.7 %; the swing's
-    own amplitude is 8 %."""
-    from parafoil_guidance.core.atmosphere import density_kgpm3
-    scales = VehicleScales(turn_gain_rps=0.115, turn_bias_rps=0.0, turn_time_constant_s=0.8, speed_mps=17.0,
-                           sink_rate_mps=7.7, identified_at_s=0.0)
-    r = Replanner(ReplanSettings(target_heading_rad=0.0, estimate_gust=False))
-    r.set_vehicle(scales)
-    z0, v0, w0, z = 1000.0, 17.0, 7.7, 1000.0
-    for i in range(1000):
-        t = 0.1 * i
-        s = math.sqrt(float(density_kgpm3(z0)) / float(density_kgpm3(z)))
-        sink = w0 * s * (1.0 + 0.08 * math.sin(2.0 * math.pi * t / 12.0))
-        r.update(t, (-2000.0, 0.0, z), (v0 * s, 0.0, -sink), 0.0, WindProfile.calm())
-        z -= sink * 0.1
-    s = math.sqrt(float(density_kgpm3(z0)) / float(density_kgpm3(z)))
-    assert r.airspeed == pytest.approx(v0 * s, rel=1e-3)
-    assert r.sink == pytest.approx(w0 * s, rel=0.007)

@@ -10,7 +10,6 @@ from parafoil_common.core.settings import setting
 from parafoil_common.core.timebase import TIME_TOLERANCE_S
 from parafoil_common.core.vehicle_scales import VehicleScales
 
-from .atmosphere import density_kgpm3
 from .model import DescentModel, shear_denominator
 from .problem import DEFAULT_NODES, NODES_RANGE, GuidanceProblem, KeepOutZone, ProblemError, Weights
 from .scp import Plan, ScpGuidance, ScpSettings
@@ -41,13 +40,8 @@ class ReplanSettings:
     final_approach_replan_cap: bool = setting(False, "replans made inside the final approach keep its turn-rate "
                                                      "bound too (false: they steer with the full planning bound; "
                                                      "the plans before it made the vehicle line up)")
-    filter_time_constants: float = setting(7.5, "the first plan after the identification waits this many turn time "
-                                                 "constants of glide measurement, and the airspeed and sink average "
-                                                 "is never shorter", 0.01, 1000.0)
-    glide_average_gust_times: float = setting(5.0, "the measured airspeed and sink rate (density-normalized) are "
-                                                   "averaged over this many gust correlation times (the gust "
-                                                   "estimator's L / V): a gust swings the glide for that long",
-                                              0.0, 100.0)
+    filter_time_constants: float = setting(7.5, "low-pass time constant of the measured airspeed and sink rate, "
+                                                 "in turn time constants", 0.01, 1000.0)
     target_x_m: float = setting(0.0, "target east (m, map)", -1e5, 1e5, in_flight=True)
     target_y_m: float = setting(0.0, "target north (m, map)", -1e5, 1e5, in_flight=True)
     target_heading_rad: float | None = setting(None, "landing heading (ENU rad); NaN = into the surface wind",
@@ -134,7 +128,6 @@ class Replanner:
                 "final_approach_s": self.s.final_approach_turns / k,
                 "final_approach_turn_rate_rps": self.s.final_approach_turn_fraction * k,
                 "filter_tau_s": self.s.filter_time_constants * tau,
-                "glide_average_s": self._glide_window_s(air),
                 "margin_gust_reference_mps": None if self.s.margin_gust_reference is None
                 else self.s.margin_gust_reference * air,
                 "margin_gust_floor_mps": self.s.margin_gust_floor * air,
@@ -186,36 +179,17 @@ class Replanner:
         return self.update(nav.t, nav.position_m, nav.velocity_mps, nav.heading_rad, wind,
                            force=self.nav_filter.fix_returned, yaw_rate_rps=nav.yaw_rate_rps)
 
-    def _filter(self, t, z, airspeed, sink):
-        """Average of the measured airspeed and sink rate (it starts when the identification ends:
-        set_vehicle), both taken to the density of the first sample: a steady glide keeps its
-        dynamic pressure, so both scale as 1 / sqrt(rho(z)) (the paper's model) and what is left
-        to average is the swing a gust gives the glide (a heavy canopy's measured sink moves by
-        +-8 % in light turbulence, its mean by less than 1 %). A running mean until the window
-        (glide_average_gust_times gust correlation times, at least filter_time_constants turn
-        lags) is full, then exponential forgetting over it; the value used is the average taken
-        back to the current density."""
+    def _filter(self, t, airspeed, sink):
+        """Low-pass of the measured airspeed and sink rate, at the identified vehicle's lag (it
+        starts when the identification ends: set_vehicle)."""
         if self.t_filter is None:
-            self.z_filter, self.t_filter0 = z, t
-            self._glide = [airspeed, sink]
-            scale = 1.0
+            self.airspeed, self.sink = airspeed, sink
         else:
-            scale = math.sqrt(float(density_kgpm3(self.z_filter)) / float(density_kgpm3(z)))
-            dt = max(t - self.t_filter, 0.0)
-            window = self._glide_window_s(self._glide[0] * scale)
-            elapsed = t - self.t_filter0
-            a = dt / elapsed if 0.0 < elapsed < window else 1.0 - math.exp(-dt / window)
-            self._glide[0] += a * (airspeed / scale - self._glide[0])
-            self._glide[1] += a * (sink / scale - self._glide[1])
-        self.airspeed, self.sink = self._glide[0] * scale, self._glide[1] * scale
+            a = 1.0 - math.exp(-max(t - self.t_filter, 0.0) / (self.s.filter_time_constants *
+                                                             self.scales.turn_time_constant_s))
+            self.airspeed += a * (airspeed - self.airspeed)
+            self.sink += a * (sink - self.sink)
         self.t_filter = t
-
-    def _glide_window_s(self, airspeed_mps):
-        """The glide average's window: glide_average_gust_times gust correlation times (the gust
-        estimator's length over the airspeed), at least filter_time_constants turn lags (s)."""
-        gust_tau = self.wind_estimator.s.gust_length_m / max(airspeed_mps, 0.5)
-        return max(self.s.filter_time_constants * self.scales.turn_time_constant_s,
-                   self.s.glide_average_gust_times * gust_tau)
 
     def planning_wind(self, wind, z):
         """Known profile + optional in-flight corrections (the wind the plan is made for)."""
@@ -268,7 +242,7 @@ class Replanner:
         if self.s.estimate_gust:
             air = self.wind_estimator.airspeed_mps
         if air > 0.5 and sink > 0.1 and self.scales is not None:
-            self._filter(t, z, air, sink)
+            self._filter(t, air, sink)
         if self.scales is None:
             self.last_error = "waiting for the vehicle identification"
             return None
