@@ -84,7 +84,7 @@ def crabbing_flight(est, gust, crab_full_rad, turn_gain=0.12, airspeed=17.0, sec
 def _weave_heading(t, turn_gain):
     """Heading of a weave: +0.5 k for 60 s, -0.5 k for 60 s (the integral of the crabbing_flight rate)."""
     period, rate = 120.0, 0.5 * turn_gain
-    n, r = divmod(t, period)
+    r = t % period
     return rate * (r if r <= period / 2 else period - r)
 
 

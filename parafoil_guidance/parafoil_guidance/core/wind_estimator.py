@@ -13,10 +13,9 @@ with two things a parafoil does that a point mass does not:
   then only has to follow the brake trim, and the airspeed the planner gets is the one at the
   vehicle's altitude, not one a slow filter is still bringing down.
 - beta(omega) = beta_full omega / k: in a turn the canopy points into the turn and the air
-  velocity lags the heading (the 6-DOF plant crabs 5-9 deg at half the turn authority on both
-  bundled vehicles, in still air). Without the term the crab is a lateral velocity the filter
-  can only call a gust: 1-1.7 m/s of gust estimated in still air on the heavy canopy, planned as
-  wind. beta_full (the crab at the full turn rate k, the identified turn gain) is a slow state.
+  velocity lags the heading. Without the term the crab is a lateral velocity the filter can only
+  call a gust, which the plans then fly as wind (the still-air figures: docs/results.md, session
+  13). beta_full (the crab at the full turn rate k, the identified turn gain) is a slow state.
 An extended Kalman filter on s = [V_ref, beta_full, g_e, g_n] (the air velocity points along
 psi + beta: the model is linearized at each prediction), V_ref a slow random walk, g a first-order
 Gauss-Markov process (the Dryden u/v bands' low-pass, time constant tau). Straight flight alone
@@ -69,7 +68,7 @@ class WindEstimatorSettings:
 class WindEstimator:
     def __init__(self, settings: WindEstimatorSettings | None = None):
         self.s = settings or WindEstimatorSettings()
-        self.x = None          # [V_a, g_e, g_n]
+        self.x = None          # [V_ref, beta_full, g_e, g_n]
         self.P = None
         self.t = None
         self._acc = None       # [sum d_e, sum d_n, sum cos, sum sin, count, first t, sum z, sum omega/k, n z]
@@ -167,13 +166,14 @@ class WindEstimator:
                      s.gust_sigma_mps ** 2 * (1 - a * a), s.gust_sigma_mps ** 2 * (1 - a * a)])
         self.x = F @ self.x
         self.P = F @ self.P @ F.T + Q
-        # the air velocity points along heading + crab: h(x) = V_ref k [cos th, sin th] + g, th = psi +
+        # the air velocity points along heading + crab: h(x) = V_ref scale [cos th, sin th] + g, th = psi +
         # beta_full omega / k, linearized at the prediction (extended Kalman filter)
-        k = self._density_scale(self.z)
+        scale = self._density_scale(self.z)
         th = heading_rad + float(self.x[1]) * turn_fraction
         c, sn = math.cos(th), math.sin(th)
-        v = float(self.x[0]) * k
-        H = np.array([[k * c, -v * turn_fraction * sn, 1.0, 0.0], [k * sn, v * turn_fraction * c, 0.0, 1.0]])
+        v = float(self.x[0]) * scale
+        H = np.array([[scale * c, -v * turn_fraction * sn, 1.0, 0.0],
+                      [scale * sn, v * turn_fraction * c, 0.0, 1.0]])
         y = d - (v * np.array([c, sn]) + self.x[2:])
         S = H @ self.P @ H.T + np.eye(2) * (s.measurement_std * self.v_scale) ** 2
         K = self.P @ H.T @ np.linalg.inv(S)
