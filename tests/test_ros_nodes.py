@@ -168,7 +168,7 @@ def test_in_flight_parameters_take_effect_and_the_others_are_read_only(ros_conte
         assert all(x.successful for x in r)
         assert node.guidance.s.target_x_m == 25.0 and node.guidance.s.heading_weight_radii == 0.5
         assert node.guidance.t_last == -math.inf          # a new target replans at the next sample
-        for p in (Parameter("nodes", value=20), Parameter("replan_period_s", value=1.0)):
+        for p in (Parameter("nodes", value=20), Parameter("replan_period_turns", value=0.5)):
             (res,) = node.set_parameters([p])
             assert not res.successful and "read-only" in res.reason
         from parafoil_guidance.core.problem import DEFAULT_NODES

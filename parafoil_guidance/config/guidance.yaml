@@ -3,7 +3,7 @@
 parafoil_guidance:
   ros__parameters:
     # ReplanSettings
-    replan_period_s: 2.0  # replan period (s)
+    replan_period_turns: 1.0  # replan period, in 1 / k (the time to turn 1 rad at full deflection): replanning faster than the vehicle turns only re-chooses among plans of equal cost, and the flown path zig-zags between them
     replan_deviation_radii: 0.85  # replan when this far off the reference, in min turn radii (airspeed / identified turn gain)
     min_replan_time_constants: 4.2  # below this height, in turn time constants of descent at the measured sink rate, keep tracking the last plan
     authority_fraction: 0.5  # plans turn at most this fraction of the identified turn gain (the rest is the controller's feedback room); after a brake jam, of the authority the controller reports left

@@ -60,7 +60,7 @@ class GuidanceNode(Node):
             settings = declare_settings(self, ReplanSettings, on_change=self._on_target_param)
             scp = declare_settings(self, ScpSettings, prefix="scp_")
             self.guidance = Replanner(settings, scp)
-            describe = (f"SCP N={settings.nodes}, replan every {settings.replan_period_s} s or "
+            describe = (f"SCP N={settings.nodes}, replan every {settings.replan_period_turns} / k or "
                         f"{settings.replan_deviation_radii} min turn radii off")
         self.wind_wait_s = declare_settings(self, GuidanceNodeSettings).wind_wait_s
         from diagnostic_msgs.msg import DiagnosticArray

@@ -20,7 +20,10 @@ from .wind_estimator import WindEstimator, WindEstimatorSettings
 class ReplanSettings:
     """In-flight replanning. The measured effect of each choice is in docs/results.md."""
 
-    replan_period_s: float = setting(2.0, "replan period (s)", 0.1, 60.0)
+    replan_period_turns: float = setting(1.0, "replan period, in 1 / k (the time to turn 1 rad at full deflection): "
+                                              "replanning faster than the vehicle turns only re-chooses among plans "
+                                              "of equal cost, and the flown path zig-zags between them",
+                                         0.01, 100.0)
     replan_deviation_radii: float = setting(0.85, "replan when this far off the reference, in min turn radii "
                                                   "(airspeed / identified turn gain)", 0.01, 100.0)
     min_replan_time_constants: float = setting(4.2, "below this height, in turn time constants of descent at the "
@@ -123,6 +126,7 @@ class Replanner:
         air = self.airspeed if self.airspeed is not None else self.scales.speed_mps
         sink = self.sink if self.sink is not None else self.scales.sink_rate_mps
         return {"max_turn_rate_rps": self.max_turn_rate_rps,
+                "replan_period_s": self.s.replan_period_turns / k,
                 "replan_deviation_m": self.s.replan_deviation_radii * air / k,
                 "min_replan_altitude_m": self.s.min_replan_time_constants * tau * sink,
                 "final_approach_s": self.s.final_approach_turns / k,
@@ -253,7 +257,7 @@ class Replanner:
             return None
         if self.airspeed is None or z < d["min_replan_altitude_m"]:
             return None
-        due = t - self.t_last >= self.s.replan_period_s - TIME_TOLERANCE_S
+        due = t - self.t_last >= d["replan_period_s"] - TIME_TOLERANCE_S
         if self.plan is not None and not due and not force:
             ref = self.plan.sample(t)
             xr, yr = ref.x_m, ref.y_m
