@@ -70,6 +70,29 @@ def test_turn_rate_monotone_and_saturates():
     assert rates[-1] == pytest.approx(rates[-2], abs=1e-6)  # command above 1 saturates
 
 
+@pytest.mark.parametrize("name", ["snowflake", "heavy"])
+def test_a_steady_glide_is_density_similar(name):
+    """Every force but weight scales with rho V^2 once the apparent mass scales with rho (it is air
+    moved with the canopy), so a steady glide keeps its attitude and glide ratio, and airspeed and
+    sink both scale as sqrt(rho0 / rho) (ISA truth density). With the apparent mass held at its
+    sea-level value the heavy canopy's sink fell 2.4 % from 1000 m to 50 m instead of 4.5 %."""
+    sim = Simulator(SimConfig(vehicle=load_vehicle(name), turbulence=TurbulenceSettings(level="none"),
+                              initial=InitialState(z_m=1300.0)))
+    for _ in range(120):                   # settle on the trim glide in 0.5 s holds
+        sim.step(0.2, 0.2, 0.5)
+    rows = []
+    while sim.truth()["position_m"][2] > 60.0:
+        tr = sim.truth()
+        v = tr["velocity_mps"]
+        rows.append((tr["position_m"][2], math.hypot(v[0], v[1]), -v[2]))
+        sim.step(0.2, 0.2, 0.5)
+    (z0, v0, w0), (z1, v1, w1) = rows[0], rows[-1]
+    law = math.sqrt(atmosphere.density_kgpm3(z0) / atmosphere.density_kgpm3(z1))
+    assert z0 - z1 > 400.0 and law < 0.975
+    assert v1 / v0 == pytest.approx(law, abs=5e-4)
+    assert w1 / w0 == pytest.approx(law, abs=5e-4)
+
+
 def test_free_fall_closed_form():
     vp = load_vehicle("snowflake")
     m = SixDofModel(vp, aero_enabled=False, apparent_mass_enabled=False)

@@ -55,6 +55,7 @@ class SimConfig:
     faults: Faults = field(default_factory=Faults)
 
 
+APPARENT_MASS_UPDATE_S = 0.5   # the apparent mass follows the density every this many s (4 m of a heavy descent)
 RANDOM_STREAMS = ("turbulence", "navigation", "forecast", "link", "faults")
 
 
@@ -110,6 +111,7 @@ class Simulator:
         self._wind_now = self.wind.current(ini.z_m)
         self._wind_ned = enu_to_ned(self._wind_now)
         self._steps = 0
+        self.model.set_air_density(float(atmosphere.density_kgpm3(ini.z_m)))
         self._kernel = self._setup_kernel()
         self.fault_events = {}       # fault name -> sim time it started (flags of the run)
         self.outliers = 0
@@ -148,13 +150,22 @@ class Simulator:
         self.command = [float(left), float(right)]
         self._apply_jam()
         n = max(1, int(round(duration_s / self.dt)))
-        if self._kernel is not None:
-            self._steps_compiled(n)
-            return self.nav()
-        for _ in range(n):
-            if self.touchdown is not None:
-                break
-            self._substep()
+        chunk = max(1, int(round(APPARENT_MASS_UPDATE_S / self.dt)))
+        while n > 0 and self.touchdown is None:
+            # the apparent mass at this altitude's density, for the next chunk (both paths alike)
+            if self.model.set_air_density(float(atmosphere.density_kgpm3(-self.state[2]))) and \
+                    self._kernel is not None:
+                self._kernel["M6"][:] = self.model._M6
+                self._kernel["Minv"][:] = self.model._Minv
+            m = min(n, chunk)
+            n -= m
+            if self._kernel is not None:
+                self._steps_compiled(m)
+                continue
+            for _ in range(m):
+                if self.touchdown is not None:
+                    break
+                self._substep()
         return self.nav()
 
     def _apply_jam(self):

@@ -8,6 +8,13 @@ Equations: generalized momenta (P, H) = M6 [v; omega] with
   M6 = [[m I + Ma, -Ma S(r)], [S(r) Ma, I + Ia - S(r) Ma S(r)]]
 (Ma, Ia diagonal apparent mass/inertia located at r = CG -> canopy; Lissaman & Brown 1993 as
 used in Yakimenko 2015 Ch. 5), Kirchhoff: dP/dt = -w x P + F, dH/dt = -w x H - v x P + M.
+Apparent mass is the air the canopy moves with it, so it scales with the air density: Lissaman
+& Brown's coefficients are rho times canopy volumes. The vehicle file gives it at sea level
+(APPARENT_MASS_DENSITY_KGPM3, this project's reading of Table 5.3), and set_air_density scales it.
+Held fixed instead, it made the trim drift with altitude: the Munk moment (Ma_x - Ma_z) u w grows
+as 1 / rho while every aerodynamic moment stays the same, and the heavy canopy's glide ratio fell
+1.5 % from 1000 m to the ground (docs/results.md). Its rate of change (dMa/dt, ~1e-3 of Ma per
+second in descent) is neglected, as the reaction to air acceleration is.
 The equations are written in the frame moving with the local air mass: in a uniform steady wind
 that frame is inertial, so the flight relative to the air is exactly the still-air flight
 (Galilean invariance, tested), and the ground velocity is R (u, v, w) + wind. When the wind changes
@@ -25,6 +32,7 @@ import math
 import numpy as np
 
 G_MPS2 = 9.80665  # standard gravity (US-1976)
+APPARENT_MASS_DENSITY_KGPM3 = 1.225   # US-1976 sea level: the density the vehicle file's apparent masses hold at
 
 
 def skew(r):
@@ -41,14 +49,16 @@ class SixDofModel:
         ma = np.diag(vehicle.apparent_mass_kg) if apparent_mass_enabled else np.zeros((3, 3))
         ia = np.diag(vehicle.apparent_inertia_kgm2) if apparent_mass_enabled else np.zeros((3, 3))
         S = skew(r)
-        M6 = np.zeros((6, 6))
-        M6[:3, :3] = m * np.eye(3) + ma
-        M6[:3, 3:] = -ma @ S
-        M6[3:, :3] = S @ ma
-        M6[3:, 3:] = vehicle.inertia_kgm2 + ia - S @ ma @ S
-        self.M6 = M6
-        self._M6 = M6.tolist()
-        self._Minv = np.linalg.inv(M6).tolist()
+        self._M_rigid = np.zeros((6, 6))
+        self._M_rigid[:3, :3] = m * np.eye(3)
+        self._M_rigid[3:, 3:] = vehicle.inertia_kgm2
+        self._M_air = np.zeros((6, 6))    # the apparent part at APPARENT_MASS_DENSITY_KGPM3
+        self._M_air[:3, :3] = ma
+        self._M_air[:3, 3:] = -ma @ S
+        self._M_air[3:, :3] = S @ ma
+        self._M_air[3:, 3:] = ia - S @ ma @ S
+        self.density_ratio = None
+        self.set_air_density(APPARENT_MASS_DENSITY_KGPM3)
         self._r = [float(x) for x in r]
         a = vehicle.aero
         self._coef = tuple(a[k] for k in ("CL0", "CLa", "CLds", "CD0", "CDa2", "CDds", "CYb", "Clb", "Clp",
@@ -57,6 +67,19 @@ class SixDofModel:
         self._rig = vehicle.rigging_angle_rad
         self._pd = 0.5 * vehicle.payload_drag_area_m2
         self._mg = m * G_MPS2 if gravity_enabled else 0.0
+
+    def set_air_density(self, rho_kgpm3, tolerance=1e-4):
+        """Scale the apparent mass and inertia to the air density (kg/m^3). Returns True when the
+        mass matrix changed: a change of the density ratio under tolerance is ignored (1e-4: the
+        density changes so much in ~1 m of altitude)."""
+        ratio = float(rho_kgpm3) / APPARENT_MASS_DENSITY_KGPM3
+        if self.density_ratio is not None and abs(ratio - self.density_ratio) < tolerance:
+            return False
+        self.density_ratio = ratio
+        self.M6 = self._M_rigid + ratio * self._M_air
+        self._M6 = self.M6.tolist()
+        self._Minv = np.linalg.inv(self.M6).tolist()
+        return True
 
     def momenta(self, s):
         nu = np.asarray(s[3:6] + s[10:13] if isinstance(s, list) else np.r_[s[3:6], s[10:13]])
