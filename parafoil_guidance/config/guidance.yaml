@@ -24,6 +24,8 @@ parafoil_guidance:
     margin_gust_reference: 0.12  # estimated gust RMS, fraction of the airspeed, at which the full margin is kept; NaN = always the full margin
     margin_gust_floor: 0.06  # estimated gust RMS, fraction of the airspeed, below which no margin is kept: what the estimator reports in still air
     time_margin_floor_turns: 4.0  # no energy margin on the last this-many 1 / k of the descent, where a surplus can no longer be spent
+    reach_margin_sigmas: 1.0  # plans fly the measured airspeed less this many RMS of the range forecast's jumps between replans (core/range_forecast.py): a surplus seen once is spent, a deficit cannot be recovered; 0 = the measured airspeed
+    reach_margin_max: 0.1  # that reach margin is at most this fraction of the airspeed
     estimate_gust: true  # plan with the in-flight gust estimate, decaying over the plan, and the filter's airspeed
     keep_out_margin_radii: 0.2  # plans keep this far outside every keep-out zone, in min turn radii: the room for the tracking error of the flown path
     estimate_wind_bias: false  # plan with the in-flight estimate of the forecast error (the estimator's slow average), held constant over altitude

@@ -12,6 +12,7 @@ from parafoil_common.core.vehicle_scales import VehicleScales
 
 from .model import DescentModel, shear_denominator
 from .problem import DEFAULT_NODES, NODES_RANGE, GuidanceProblem, KeepOutZone, ProblemError, Weights
+from .range_forecast import RangeForecastSpread
 from .scp import Plan, ScpGuidance, ScpSettings
 from .wind_estimator import WindEstimator, WindEstimatorSettings
 
@@ -67,6 +68,11 @@ class ReplanSettings:
                                              "is kept: what the estimator reports in still air", 0.0, 5.0)
     time_margin_floor_turns: float = setting(4.0, "no energy margin on the last this-many 1 / k of the descent, "
                                                   "where a surplus can no longer be spent", 0.0, 1000.0)
+    reach_margin_sigmas: float = setting(1.0, "plans fly the measured airspeed less this many RMS of the range "
+                                              "forecast's jumps between replans (core/range_forecast.py): a "
+                                              "surplus seen once is spent, a deficit cannot be recovered; 0 = "
+                                              "the measured airspeed", 0.0, 10.0)
+    reach_margin_max: float = setting(0.1, "that reach margin is at most this fraction of the airspeed", 0.0, 0.5)
     estimate_gust: bool = setting(True, "plan with the in-flight gust estimate, decaying over the plan, and the "
                                         "filter's airspeed")
     keep_out_margin_radii: float = setting(0.2, "plans keep this far outside every keep-out zone, in min turn "
@@ -105,6 +111,8 @@ class Replanner:
         self.nav_filter = NavFilter()      # GNSS outages and outliers: no plan from a sample that is not a fix
         self.turn_bounds = None            # (min, max) turn rate after a jam (set_turn_authority); None: symmetric
         self.scales: VehicleScales | None = None   # the identified vehicle (set_vehicle): no plan before it
+        self.range_spread = RangeForecastSpread()
+        self.reach_margin = 0.0            # the airspeed fraction the newest problem was planned without
 
     def set_vehicle(self, scales: VehicleScales):
         """The vehicle the control identified: every vehicle-relative setting is derived from it and
@@ -114,6 +122,7 @@ class Replanner:
         self.scales = scales
         self.t_last = -math.inf
         self.t_filter, self.airspeed, self.sink = None, None, None
+        self.range_spread.reset()
 
     @property
     def max_turn_rate_rps(self):
@@ -269,11 +278,13 @@ class Replanner:
             # inside the final approach the bound would cap every remaining step: a vehicle a gust or
             # the tracking lag left misaligned could no longer reach the target (docs/results.md)
             fa_rate = max_rate
+        self.range_spread.update(t, z, self.airspeed, self._time_to_go_s(z), 0.5 * d["replan_period_s"])
+        self.reach_margin = min(self.s.reach_margin_sigmas * self.range_spread.rms, self.s.reach_margin_max)
         try:
             problem = GuidanceProblem(
                 x_m=x, y_m=y, z_m=z, heading_rad=float(heading), target_x_m=self.s.target_x_m,
                 target_y_m=self.s.target_y_m, target_heading_rad=self.landing_heading(wind),
-                airspeed_mps=self.airspeed, sink_rate_mps=self._planning_sink(z, d),
+                airspeed_mps=self.airspeed * (1.0 - self.reach_margin), sink_rate_mps=self._planning_sink(z, d),
                 max_turn_rate_rps=max_rate,
                 min_turn_rate_rps=None if self.turn_bounds is None else self.turn_bounds[0],
                 wind=self.planning_wind(wind, z),
