@@ -6,7 +6,7 @@
 # said so beside it.
 vehicle: heavy                     # the bundled 1555 kg class (heavy.yaml states its scaling)
 release_altitude_m: 1200.0         # the paper's H (the public notebook: H = 1200 m)
-release_distance_m: [300.0, 1500.0]         # our choice: within glide range (L/D ~ 2.3 from 1200 m, minus the drift)
+release_distance_m: [300.0, 1500.0]         # our choice: up to the still-air glide range (L/D ~ 2.3 from 1200 m); with the drift, 5.3 % of the releases are beyond reach (docs/results.md)
 release_bearing_from_upwind_deg: [-180.0, 180.0]   # any bearing ("wide initial positions")
 heading_deg: [-180.0, 180.0]       # any heading
 wind_speed_10m_mps: [3.0, 6.0]     # our choice: "strong" against the ~18 m/s airspeed, with shear
