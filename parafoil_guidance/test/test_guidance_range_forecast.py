@@ -2,7 +2,6 @@
 the replanner takes from it."""
 import math
 
-import numpy as np
 import pytest
 from parafoil_common.core import WindProfile
 from parafoil_common.core.vehicle_scales import VehicleScales
@@ -100,16 +99,12 @@ def test_the_replanner_plans_the_airspeed_less_the_measured_spread():
     assert plans[1].airspeed[0] == pytest.approx(v1 * (1.0 - margin), rel=1e-9)
 
 
+@pytest.mark.parametrize("turns", [1.0, 2.5])
 @pytest.mark.parametrize("speed, gain", [(6.8, 0.5), (17.0, 0.115)])
-def test_the_replan_period_is_stated_in_turns(speed, gain):
+def test_the_replan_period_is_stated_in_turns(speed, gain, turns):
     """One replan per 1 / k (the time to turn a radian at full deflection): 2 s on a small canopy,
     8.7 s on a heavy one; a period in seconds would replan the heavy canopy 4 times per radian."""
-    r = Replanner(ReplanSettings(replan_period_turns=1.0))
+    r = Replanner(ReplanSettings(replan_period_turns=turns))
     r.set_vehicle(VehicleScales(turn_gain_rps=gain, turn_bias_rps=0.0, turn_time_constant_s=0.5,
                                 speed_mps=speed, sink_rate_mps=3.0))
-    assert r.derived()["replan_period_s"] == pytest.approx(1.0 / gain, rel=1e-12)
-    r2 = Replanner(ReplanSettings(replan_period_turns=2.5))
-    r2.set_vehicle(VehicleScales(turn_gain_rps=gain, turn_bias_rps=0.0, turn_time_constant_s=0.5,
-                                 speed_mps=speed, sink_rate_mps=3.0))
-    assert r2.derived()["replan_period_s"] == pytest.approx(2.5 / gain, rel=1e-12)
-    assert np.isfinite(r2.derived()["replan_period_s"])
+    assert r.derived()["replan_period_s"] == pytest.approx(turns / gain, rel=1e-12)

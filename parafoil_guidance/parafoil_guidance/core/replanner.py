@@ -215,7 +215,8 @@ class Replanner:
         """Time to touchdown at the filtered sink rate (s)."""
         return float(DescentModel(z, 1.0, self.sink).time_at_altitude_s(0.0))
 
-    def _planning_sink(self, z, d):
+    def _planning_sink(self, z, d, t_rem=None):
+        """t_rem: the time to go at the filtered sink (s), when the caller has it."""
         m, t_floor = self.s.time_margin, d["time_margin_floor_s"]
         if self.turn_bounds is not None:
             m = 0.0   # after a jam the symmetric brake cannot burn a surplus: plan with the time there is
@@ -225,7 +226,8 @@ class Replanner:
                                    max(d["margin_gust_reference_mps"] - lo, 1e-6)))
         if m <= 0.0:
             return self.sink
-        t_rem = self._time_to_go_s(z)
+        if t_rem is None:
+            t_rem = self._time_to_go_s(z)
         if t_rem <= t_floor:
             return self.sink
         # t(z) scales as 1 / sink_rate exactly (closed form), so this sets the planned time to go
@@ -274,17 +276,18 @@ class Replanner:
                 return None
         max_rate = d["max_turn_rate_rps"] if self.turn_bounds is None else self.turn_bounds[1]
         fa_rate = min(d["final_approach_turn_rate_rps"], max_rate)
-        if not self.s.final_approach_replan_cap and self._time_to_go_s(z) <= d["final_approach_s"]:
+        t_go = self._time_to_go_s(z)
+        if not self.s.final_approach_replan_cap and t_go <= d["final_approach_s"]:
             # inside the final approach the bound would cap every remaining step: a vehicle a gust or
             # the tracking lag left misaligned could no longer reach the target (docs/results.md)
             fa_rate = max_rate
-        self.range_spread.update(t, z, self.airspeed, self._time_to_go_s(z), 0.5 * d["replan_period_s"])
+        self.range_spread.update(t, z, self.airspeed, t_go, 0.5 * d["replan_period_s"])
         self.reach_margin = min(self.s.reach_margin_sigmas * self.range_spread.rms, self.s.reach_margin_max)
         try:
             problem = GuidanceProblem(
                 x_m=x, y_m=y, z_m=z, heading_rad=float(heading), target_x_m=self.s.target_x_m,
                 target_y_m=self.s.target_y_m, target_heading_rad=self.landing_heading(wind),
-                airspeed_mps=self.airspeed * (1.0 - self.reach_margin), sink_rate_mps=self._planning_sink(z, d),
+                airspeed_mps=self.airspeed * (1.0 - self.reach_margin), sink_rate_mps=self._planning_sink(z, d, t_go),
                 max_turn_rate_rps=max_rate,
                 min_turn_rate_rps=None if self.turn_bounds is None else self.turn_bounds[0],
                 wind=self.planning_wind(wind, z),

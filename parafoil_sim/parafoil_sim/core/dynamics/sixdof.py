@@ -12,9 +12,9 @@ Apparent mass is the air the canopy moves with it, so it scales with the air den
 & Brown's coefficients are rho times canopy volumes. The vehicle file gives it at sea level
 (APPARENT_MASS_DENSITY_KGPM3, this project's reading of Table 5.3), and set_air_density scales it.
 Held fixed instead, it made the trim drift with altitude: the Munk moment (Ma_x - Ma_z) u w grows
-as 1 / rho while every aerodynamic moment stays the same, and the heavy canopy's glide ratio fell
-1.5 % from 1000 m to the ground (docs/results.md). Its rate of change (dMa/dt, ~1e-3 of Ma per
-second in descent) is neglected, as the reaction to air acceleration is.
+as 1 / rho while every aerodynamic moment stays the same (measured in docs/results.md). Its rate of
+change (dMa/dt: the density's, ~1e-4 per metre of descent) is neglected, as the reaction to air
+acceleration is.
 The equations are written in the frame moving with the local air mass: in a uniform steady wind
 that frame is inertial, so the flight relative to the air is exactly the still-air flight
 (Galilean invariance, tested), and the ground velocity is R (u, v, w) + wind. When the wind changes
