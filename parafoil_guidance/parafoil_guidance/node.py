@@ -235,7 +235,8 @@ class GuidanceNode(Node):
             self.pub_path.publish(path)
             msg = (f"plan {self.plans} at t={t:.1f} s z={pos[2]:.0f} m: {plan.iterations} it, "
                    f"{plan.solve_time_s * 1e3:.1f} ms, miss {plan.terminal_miss_m:.1f} m, {plan.status}, "
-                   f"reach margin {self.guidance.reach_margin * 100:.1f} %")
+                   f"reach margin {self.guidance.reach_margin * 100:.1f} %"
+                   + (", final approach released" if self.guidance.final_approach_released else ""))
             if plan.status in ("converged", "max_iterations", "unreachable"):
                 self.get_logger().info(msg, throttle_duration_sec=10.0)
             else:
@@ -251,6 +252,7 @@ class GuidanceNode(Node):
                           terminal_heading_error_rad=plan.terminal_heading_error_rad, converged=plan.converged,
                           status=plan.status, reachable_miss_lower_bound_m=plan.reachable_miss_lower_bound_m,
                           reach_margin=self.guidance.reach_margin,
+                          final_approach_released=self.guidance.final_approach_released,
                           starts=plan.starts, keep_out_zones=len(self.guidance.keep_out),
                           keep_out_intrusion_m=plan.keep_out_intrusion_m)
         nav = self.guidance.nav_filter

@@ -1,5 +1,5 @@
 """Replanner: the energy margin's planned time to go against its closed form, and the final
-approach's turn-rate bound against a geometry only the planning bound can fly."""
+approach's turn-rate bound against geometries only the planning bound can fly."""
 import math
 
 import numpy as np
@@ -46,7 +46,9 @@ def _misaligned_on_final(capped):
     k, v, sink, z = 0.115, 17.0, 7.7, 115.0
     scales = VehicleScales(turn_gain_rps=k, turn_bias_rps=0.0, turn_time_constant_s=0.8, speed_mps=v,
                            sink_rate_mps=sink, identified_at_s=-100.0)
-    r = Replanner(ReplanSettings(target_heading_rad=0.0, final_approach_replan_cap=capped))
+    # capped: the old behaviour, with no release either (test_a_plan_the_final_approach_bound_leaves_long...)
+    r = Replanner(ReplanSettings(target_heading_rad=0.0, final_approach_replan_cap=capped,
+                                 final_approach_release_radii=None if capped else 0.2))
     r.set_vehicle(scales)
     t_go = float(DescentModel(z, 1.0, sink).time_at_altitude_s(0.0))
     assert t_go < r.derived()["final_approach_s"]          # the whole rest is final approach
@@ -70,6 +72,42 @@ def test_replans_inside_the_final_approach_steer_with_the_planning_bound():
     assert free.terminal_miss_m < 1.0
     assert abs(math.degrees(free.heading[-1])) < 3.0
     assert capped.terminal_miss_m > 10.0
+
+
+def _surplus_ahead(release_radii):
+    """A heavy canopy (k 0.115 rad/s, 17 m/s, 7.7 m/s sink) at 300 m, 39 s from touchdown: the target
+    600 m ahead, 11 deg right of its heading, the landing heading east. It has ~60 m of air path to
+    burn, which only S-turns can do; S-turns within the planning bound (0.5 k) over ~40 s burn at
+    most ~10 % of the path (a triangle wave of heading: <1 - cos psi> ~ (w T / 4)^2 / 6)."""
+    k, v, sink, z, h0 = 0.115, 17.0, 7.7, 300.0, 0.2
+    scales = VehicleScales(turn_gain_rps=k, turn_bias_rps=0.0, turn_time_constant_s=0.8, speed_mps=v,
+                           sink_rate_mps=sink, identified_at_s=-100.0)
+    r = Replanner(ReplanSettings(target_heading_rad=0.0, final_approach_release_radii=release_radii))
+    r.set_vehicle(scales)
+    vel = (v * math.cos(h0), v * math.sin(h0), -sink)
+    for i in range(int(r.derived()["filter_tau_s"] / 0.1) + 1):
+        r.update(0.1 * i, (-600.0, 0.0, z), vel, h0, WindProfile.calm())
+    return r
+
+
+def test_a_plan_the_final_approach_bound_leaves_long_is_released():
+    """The final approach's bound (0.2 k over the last 2 / k) leaves the S-turns too little time: that
+    plan ends more than 0.2 turn radii (29.6 m) past the target. Released, the replan burns the
+    surplus with the planning bound to the ground: it lands at least 10 m closer, still on the
+    landing heading, and its last 2 / k turn faster than the final approach's bound allows."""
+    capped = _surplus_ahead(None)
+    released = _surplus_ahead(0.2)
+    d = released.derived()
+    assert d["final_approach_release_m"] == pytest.approx(0.2 * 17.0 / 0.115, rel=1e-12)
+    assert capped.plan.terminal_miss_m > d["final_approach_release_m"]
+    assert not capped.final_approach_released
+    assert released.final_approach_released
+    assert released.plan.terminal_miss_m < capped.plan.terminal_miss_m - 10.0
+    assert abs(math.degrees(released.plan.heading[-1])) < 3.0
+    p = released.plan
+    last = p.t[1:] > p.t[-1] - d["final_approach_s"]
+    assert np.max(np.abs(p.turn_rate[1:][last])) > 1.5 * d["final_approach_turn_rate_rps"]
+    assert np.max(np.abs(p.turn_rate)) <= d["max_turn_rate_rps"] * (1.0 + 1e-3)
 
 
 @pytest.mark.parametrize("speed, gain", [(6.8, 0.5), (17.0, 0.115)])

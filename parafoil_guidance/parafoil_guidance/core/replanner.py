@@ -1,6 +1,7 @@
 """In-flight replanning around the SCP planner (ROS-free; used by the closed-loop runner and the
 guidance node): period and deviation triggers, warm start, time of flight recomputed from the
 measured sink rate and density at every replan, and safe behaviour on bad navigation input."""
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -41,6 +42,13 @@ class ReplanSettings:
                                                "below, so plans line up into the wind", 0.0, 100.0)
     final_approach_turn_fraction: float = setting(0.2, "turn-rate bound on the final approach, fraction of the "
                                                        "identified turn gain", 0.001, 1.0)
+    final_approach_release_radii: float | None = setting(0.2, "a plan that the final approach's bound leaves "
+                                                              "missing the target by more than this many min "
+                                                              "turn radii (V / k) is solved again with the "
+                                                              "planning bound to the ground, and that plan is "
+                                                              "flown if it misses by at least 1 m less; NaN = "
+                                                              "always keep the bound", none_as_nan=True, low=0.0,
+                                                        high=100.0)
     final_approach_replan_cap: bool = setting(False, "replans made inside the final approach keep its turn-rate "
                                                      "bound too (false: they steer with the full planning bound; "
                                                      "the plans before it made the vehicle line up)")
@@ -113,6 +121,7 @@ class Replanner:
         self.scales: VehicleScales | None = None   # the identified vehicle (set_vehicle): no plan before it
         self.range_spread = RangeForecastSpread()
         self.reach_margin = 0.0            # the airspeed fraction the newest problem was planned without
+        self.final_approach_released = False   # the newest plan flies its final approach at the planning bound
 
     def set_vehicle(self, scales: VehicleScales):
         """The vehicle the control identified: every vehicle-relative setting is derived from it and
@@ -140,6 +149,8 @@ class Replanner:
                 "min_replan_altitude_m": self.s.min_replan_time_constants * tau * sink,
                 "final_approach_s": self.s.final_approach_turns / k,
                 "final_approach_turn_rate_rps": self.s.final_approach_turn_fraction * k,
+                "final_approach_release_m": None if self.s.final_approach_release_radii is None
+                else self.s.final_approach_release_radii * air / k,
                 "filter_tau_s": self.s.filter_time_constants * tau,
                 "margin_gust_reference_mps": None if self.s.margin_gust_reference is None
                 else self.s.margin_gust_reference * air,
@@ -233,6 +244,30 @@ class Replanner:
         # t(z) scales as 1 / sink_rate exactly (closed form), so this sets the planned time to go
         return self.sink * t_rem / (t_floor + (t_rem - t_floor) * (1.0 - m))
 
+    def _solve(self, problem):
+        return self.planner.solve(problem, warm_start=self.plan,
+                                  max_iterations=self.s.warm_max_iterations if self.plan is not None else None)
+
+    def _solve_released(self, problem, plan, max_rate, release_m):
+        """The final approach's bound lines plans up into the wind early; with little turn authority
+        (a heavy canopy) it also leaves too little time to burn a surplus before it, and a target that
+        the planning bound still reaches is missed long (docs/results.md). Such a plan (missing by
+        more than release_m) is solved again with the planning bound to the ground, and that plan
+        is flown when it misses by at least 1 m less. Both solves count in the plan's effort."""
+        self.final_approach_released = False
+        if (release_m is None or problem.final_approach_s <= 0.0
+                or problem.final_approach_turn_rate_rps >= max_rate or not plan.terminal_miss_m > release_m):
+            return plan
+        other = self._solve(dataclasses.replace(problem, final_approach_turn_rate_rps=max_rate))
+        better = (other.terminal_miss_m < plan.terminal_miss_m - 1.0 and np.all(np.isfinite(other.x))
+                  and np.all(np.isfinite(other.turn_rate)))
+        kept, spent = (other, plan) if better else (plan, other)
+        kept.iterations += spent.iterations
+        kept.solve_time_s += spent.solve_time_s
+        kept.iteration_times_s = list(plan.iteration_times_s) + list(other.iteration_times_s)
+        self.final_approach_released = bool(better)
+        return kept
+
     def update(self, t, position, velocity, heading, wind, force=False, yaw_rate_rps=None):
         """Feed one navigation sample; returns a new Plan when one was made, else None. yaw_rate_rps:
         the measured yaw rate (the gust estimator's crab term, once the turn gain is identified)."""
@@ -302,8 +337,7 @@ class Replanner:
         except ProblemError as e:
             self.last_error = f"problem rejected: {e}"
             return None
-        plan = self.planner.solve(problem, warm_start=self.plan,
-                                  max_iterations=self.s.warm_max_iterations if self.plan is not None else None)
+        plan = self._solve_released(problem, self._solve(problem), max_rate, d["final_approach_release_m"])
         self.t_last = t
         self.history.append(PlanRecord(t, plan.iterations, plan.solve_time_s, plan.status, plan.terminal_miss_m))
         if np.all(np.isfinite(plan.x)) and np.all(np.isfinite(plan.turn_rate)):
