@@ -31,8 +31,12 @@ class ReplanSettings:
     min_replan_time_constants: float = setting(4.2, "below this height, in turn time constants of descent at the "
                                                     "measured sink rate, keep tracking the last plan", 0.0, 1000.0)
     authority_fraction: float = setting(0.5, "plans turn at most this fraction of the identified turn gain (the "
-                                             "rest is the controller's feedback room); after a brake jam, of the "
-                                             "authority the controller reports left", 0.05, 1.0)
+                                             "rest is the controller's feedback room) in turbulence (estimated "
+                                             "gust RMS at or above margin_gust_reference); after a brake jam, of "
+                                             "the authority the controller reports left", 0.05, 1.0)
+    authority_fraction_calm: float = setting(0.5, "the same in calm air (estimated gust RMS at or below "
+                                                  "margin_gust_floor), linear in between: the feedback's room is "
+                                                  "for the gusts", 0.05, 1.0)
     nodes: int = setting(DEFAULT_NODES, "SCP nodes N (the paper: no gain beyond 40; fewer plan as well "
                                         "open loop but land worse: docs/results.md)", *NODES_RANGE)
     warm_max_iterations: int = setting(12, "a warm replan stops after this many SCP iterations; the next replan "
@@ -135,8 +139,19 @@ class Replanner:
 
     @property
     def max_turn_rate_rps(self):
-        """Planning turn-rate bound: authority_fraction of the identified turn gain (rad/s)."""
-        return self.s.authority_fraction * self.scales.turn_gain_rps
+        """Planning turn-rate bound (rad/s): authority_fraction_calm of the identified turn gain in calm
+        air, authority_fraction in turbulence (gust_scale)."""
+        f0, f1 = self.s.authority_fraction_calm, self.s.authority_fraction
+        return (f0 + (f1 - f0) * self.gust_scale()) * self.scales.turn_gain_rps
+
+    def gust_scale(self) -> float:
+        """How turbulent the air is, 0 (calm) to 1: the estimated gust RMS between margin_gust_floor and
+        margin_gust_reference, both fractions of the airspeed (1 when the reference is None)."""
+        if self.s.margin_gust_reference is None:
+            return 1.0
+        air = self.airspeed if self.airspeed is not None else self.scales.speed_mps
+        lo, ref = self.s.margin_gust_floor * air, self.s.margin_gust_reference * air
+        return min(1.0, max(0.0, (self.wind_estimator.gust_rms_mps - lo) / max(ref - lo, 1e-6)))
 
     def derived(self) -> dict:
         """The settings flown, in SI units, from the identified vehicle and the filtered airspeed."""
@@ -231,10 +246,7 @@ class Replanner:
         m, t_floor = self.s.time_margin, d["time_margin_floor_s"]
         if self.turn_bounds is not None:
             m = 0.0   # after a jam the symmetric brake cannot burn a surplus: plan with the time there is
-        if d["margin_gust_reference_mps"]:
-            lo = d["margin_gust_floor_mps"]
-            m *= min(1.0, max(0.0, (self.wind_estimator.gust_rms_mps - lo) /
-                                   max(d["margin_gust_reference_mps"] - lo, 1e-6)))
+        m *= self.gust_scale()
         if m <= 0.0:
             return self.sink
         if t_rem is None:
