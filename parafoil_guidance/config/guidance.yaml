@@ -7,7 +7,7 @@ parafoil_guidance:
     replan_deviation_radii: 0.85  # replan when this far off the reference, in min turn radii (airspeed / identified turn gain)
     min_replan_time_constants: 4.2  # below this height, in turn time constants of descent at the measured sink rate, keep tracking the last plan
     authority_fraction: 0.5  # plans turn at most this fraction of the identified turn gain (the rest is the controller's feedback room) in turbulence (estimated gust RMS at or above margin_gust_reference); after a brake jam, of the authority the controller reports left
-    authority_fraction_calm: 0.5  # the same in calm air (estimated gust RMS at or below margin_gust_floor), linear in between: the feedback's room is for the gusts
+    authority_fraction_calm: 0.7  # the same in calm air (estimated gust RMS at or below margin_gust_floor), linear in between: the feedback's room is for the gusts
     nodes: 35  # SCP nodes N (the paper: no gain beyond 40; fewer plan as well open loop but land worse: docs/results.md)
     warm_max_iterations: 12  # a warm replan stops after this many SCP iterations; the next replan continues from it (real-time iteration)
     final_approach_turns: 2.0  # final approach: the last this-many 1 / k of a plan (the time to turn 1 rad at full deflection) fly at the lower turn-rate bound below, so plans line up into the wind

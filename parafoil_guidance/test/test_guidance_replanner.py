@@ -30,6 +30,23 @@ def test_energy_margin_scales_with_the_gust_rms_above_the_still_air_floor(rms, e
     assert planned == pytest.approx(8.0 + (t_rem - 8.0) * (1.0 - 0.2 * expected_fraction), rel=1e-9)
 
 
+@pytest.mark.parametrize("rms, expected_fraction", [(0.2, 0.7), (0.4, 0.7), (0.6, 0.6), (0.8, 0.5), (1.5, 0.5)])
+def test_planning_turn_rate_bound_follows_the_gust_scale(rms, expected_fraction):
+    """Bound = k (f_calm + (f - f_calm) g), g the energy margin's gust scale: 0.7 k in calm air (the
+    estimator's still-air RMS), 0.5 k in turbulence, linear in between; after a jam, 0.5 of what is
+    left whatever the air."""
+    s = ReplanSettings(authority_fraction=0.5, authority_fraction_calm=0.7, margin_gust_floor=0.4 / 6.8,
+                       margin_gust_reference=0.8 / 6.8)
+    r = Replanner(s)
+    r.set_vehicle(SCALES)
+    r.airspeed = 6.8
+    r.wind_estimator._ms = rms ** 2
+    assert r.derived()["max_turn_rate_rps"] == pytest.approx(expected_fraction * 0.5, rel=1e-12)
+    r.set_turn_authority(-0.3, 0.4)
+    assert r.turn_bounds[1] == pytest.approx(min(0.5 * 0.4, expected_fraction * 0.5), rel=1e-12)
+    assert r.turn_bounds[0] == pytest.approx(max(0.5 * -0.3, -expected_fraction * 0.5), rel=1e-12)
+
+
 def test_no_margin_in_the_last_seconds():
     r = Replanner(ReplanSettings(time_margin=0.2, time_margin_floor_turns=4.0))
     r.set_vehicle(SCALES)
@@ -82,7 +99,8 @@ def _surplus_ahead(release_radii):
     k, v, sink, z, h0 = 0.115, 17.0, 7.7, 300.0, 0.2
     scales = VehicleScales(turn_gain_rps=k, turn_bias_rps=0.0, turn_time_constant_s=0.8, speed_mps=v,
                            sink_rate_mps=sink, identified_at_s=-100.0)
-    r = Replanner(ReplanSettings(target_heading_rad=0.0, final_approach_release_radii=release_radii))
+    r = Replanner(ReplanSettings(target_heading_rad=0.0, final_approach_release_radii=release_radii,
+                                 authority_fraction_calm=0.5))    # the 0.5 k bound in calm air too
     r.set_vehicle(scales)
     vel = (v * math.cos(h0), v * math.sin(h0), -sink)
     for i in range(int(r.derived()["filter_tau_s"] / 0.1) + 1):

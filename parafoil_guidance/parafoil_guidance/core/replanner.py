@@ -34,7 +34,7 @@ class ReplanSettings:
                                              "rest is the controller's feedback room) in turbulence (estimated "
                                              "gust RMS at or above margin_gust_reference); after a brake jam, of "
                                              "the authority the controller reports left", 0.05, 1.0)
-    authority_fraction_calm: float = setting(0.5, "the same in calm air (estimated gust RMS at or below "
+    authority_fraction_calm: float = setting(0.7, "the same in calm air (estimated gust RMS at or below "
                                                   "margin_gust_floor), linear in between: the feedback's room is "
                                                   "for the gusts", 0.05, 1.0)
     nodes: int = setting(DEFAULT_NODES, "SCP nodes N (the paper: no gain beyond 40; fewer plan as well "
