@@ -106,6 +106,11 @@ class PlanRecord:
     terminal_miss_m: float
 
 
+def _flyable(plan: Plan) -> bool:
+    """A plan the controller can track: finite positions and turn rates."""
+    return bool(np.all(np.isfinite(plan.x)) and np.all(np.isfinite(plan.turn_rate)))
+
+
 class Replanner:
     def __init__(self, settings: ReplanSettings | None = None, scp_settings: ScpSettings | None = None,
                  wind_settings: WindEstimatorSettings | None = None):
@@ -144,19 +149,23 @@ class Replanner:
         f0, f1 = self.s.authority_fraction_calm, self.s.authority_fraction
         return (f0 + (f1 - f0) * self.gust_scale()) * self.scales.turn_gain_rps
 
+    def _airspeed_now(self):
+        """The filtered airspeed, or the identified one before the filter starts (m/s)."""
+        return self.airspeed if self.airspeed is not None else self.scales.speed_mps
+
     def gust_scale(self) -> float:
         """How turbulent the air is, 0 (calm) to 1: the estimated gust RMS between margin_gust_floor and
         margin_gust_reference, both fractions of the airspeed (1 when the reference is None)."""
         if self.s.margin_gust_reference is None:
             return 1.0
-        air = self.airspeed if self.airspeed is not None else self.scales.speed_mps
+        air = self._airspeed_now()
         lo, ref = self.s.margin_gust_floor * air, self.s.margin_gust_reference * air
         return min(1.0, max(0.0, (self.wind_estimator.gust_rms_mps - lo) / max(ref - lo, 1e-6)))
 
     def derived(self) -> dict:
         """The settings flown, in SI units, from the identified vehicle and the filtered airspeed."""
         k, tau = self.scales.turn_gain_rps, self.scales.turn_time_constant_s
-        air = self.airspeed if self.airspeed is not None else self.scales.speed_mps
+        air = self._airspeed_now()
         sink = self.sink if self.sink is not None else self.scales.sink_rate_mps
         return {"max_turn_rate_rps": self.max_turn_rate_rps,
                 "replan_period_s": self.s.replan_period_turns / k,
@@ -265,14 +274,14 @@ class Replanner:
         (a heavy canopy) it also leaves too little time to burn a surplus before it, and a target that
         the planning bound still reaches is missed long (docs/results.md). Such a plan (missing by
         more than release_m) is solved again with the planning bound to the ground, and that plan
-        is flown when it misses by at least 1 m less. Both solves count in the plan's effort."""
+        is flown when it misses by at least the planner's reach_m (1 m) less. Both solves count in the
+        plan's effort."""
         self.final_approach_released = False
         if (release_m is None or problem.final_approach_s <= 0.0
                 or problem.final_approach_turn_rate_rps >= max_rate or not plan.terminal_miss_m > release_m):
             return plan
         other = self._solve(dataclasses.replace(problem, final_approach_turn_rate_rps=max_rate))
-        better = (other.terminal_miss_m < plan.terminal_miss_m - 1.0 and np.all(np.isfinite(other.x))
-                  and np.all(np.isfinite(other.turn_rate)))
+        better = other.terminal_miss_m < plan.terminal_miss_m - self.planner.settings.reach_m and _flyable(other)
         kept, spent = (other, plan) if better else (plan, other)
         kept.iterations += spent.iterations
         kept.solve_time_s += spent.solve_time_s
@@ -352,7 +361,7 @@ class Replanner:
         plan = self._solve_released(problem, self._solve(problem), max_rate, d["final_approach_release_m"])
         self.t_last = t
         self.history.append(PlanRecord(t, plan.iterations, plan.solve_time_s, plan.status, plan.terminal_miss_m))
-        if np.all(np.isfinite(plan.x)) and np.all(np.isfinite(plan.turn_rate)):
+        if _flyable(plan):
             self.plan = plan
             return plan
         self.last_error = f"plan discarded (status {plan.status})"
