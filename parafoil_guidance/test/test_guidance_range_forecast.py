@@ -73,7 +73,7 @@ def test_non_finite_forecasts_are_ignored(bad):
 def test_the_replanner_plans_the_airspeed_less_the_measured_spread():
     """A canopy whose sink steps by 6 % after the first plan: the replan one period later sees its
     time to go jump, and plans the filtered airspeed less reach_margin_sigmas times the RMS, which
-    is recomputed here from the closed-form time to go."""
+    is recomputed here from the closed-form time to go at the forecast sink."""
     k, v, z0 = 0.5, 6.8, 300.0
     scales = VehicleScales(turn_gain_rps=k, turn_bias_rps=0.0, turn_time_constant_s=0.25, speed_mps=v,
                            sink_rate_mps=3.0, identified_at_s=-100.0)
@@ -87,7 +87,7 @@ def test_the_replanner_plans_the_airspeed_less_the_measured_spread():
         plan = r.update(t, (x, 0.0, z), (v, 0.0, -sink), 0.0, WindProfile.calm())
         if plan is not None:
             plans.append(plan)
-            forecasts.append((t, z, r.airspeed, float(DescentModel(z, 1.0, r.sink).time_at_altitude_s(0.0))))
+            forecasts.append((t, z, r.airspeed, float(DescentModel(z, 1.0, r._forecast_sink(z)).time_at_altitude_s(0.0))))
         t, x, z = t + dt, x + v * dt, z - sink * dt
     assert len(plans) >= 3
     (t0, z0_, v0, go0), (t1, z1, v1, go1) = forecasts[0], forecasts[1]

@@ -137,3 +137,47 @@ def test_heading_weight_is_stated_in_turn_radii(speed, gain):
                                 speed_mps=speed, sink_rate_mps=3.0))
     d = r.derived()
     assert d["heading_weight"] / 100.0 == pytest.approx(0.75 * speed / gain, rel=1e-12)
+
+
+def _glide(r, t0, z0, seconds, sink_at, dt=0.1):
+    """Feed the replanner's airspeed / sink filter a descent: sink_at(t, z) (m/s); returns (t, z) at
+    the end and the sea-level-normalized sinks fed (the paper's density law, an independent copy)."""
+    rho = lambda z: 1.225 * (1.0 - 2.256e-5 * z) ** 4.2559     # noqa: E731 - paper Sec. 2 (independent copy)
+    t, z, fed = t0, z0, []
+    for _ in range(int(round(seconds / dt))):
+        s = sink_at(t, z)
+        r._filter(t, 6.8, s, z)
+        fed.append(s * math.sqrt(rho(z) / rho(0.0)))
+        t, z = t + dt, z - s * dt
+    return t, z, fed
+
+
+def test_a_steady_glide_forecasts_its_own_sink_and_a_departure_decays_over_the_gust_time():
+    """The forecast is the flight's mean sink (density-normalized) plus the filtered sink's departure
+    from it times its expected average over the time to go T, (1 / T) integral_0^T exp(-t / tau) dt
+    with tau the wind estimator's gust time (here by quadrature). A glide that follows the density
+    law has a mean equal to the law at every altitude; after a +10 % departure (a gust's) the
+    forecast lies between the mean and the filtered sink."""
+    r = Replanner(ReplanSettings())
+    r.set_vehicle(SCALES)
+    s0 = 2.8
+    law = lambda t, z: s0 * math.sqrt(1.0 / (1.0 - 2.256e-5 * z) ** 4.2559)  # noqa: E731 - paper Sec. 2
+
+    def expected(fed, z):
+        mean = float(np.mean(fed)) * math.sqrt(1.0 / (1.0 - 2.256e-5 * z) ** 4.2559)
+        go = float(DescentModel(z, 1.0, mean).time_at_altitude_s(0.0))
+        tt = np.linspace(0.0, go, 20001)
+        decayed = float(np.trapezoid(np.exp(-tt / r.wind_estimator.gust_tau_s), tt)) / go
+        return mean, mean + (r.sink - mean) * decayed
+
+    t, z, fed = _glide(r, 0.0, 1000.0, 120.0, law)
+    mean, forecast = expected(fed, z)
+    assert mean == pytest.approx(law(t, z), rel=1e-12)
+    assert r._forecast_sink(z) == pytest.approx(forecast, rel=1e-6)
+    assert r._forecast_sink(z) == pytest.approx(law(t, z), rel=1e-3)   # the filter's lag, decayed
+    t, z, more = _glide(r, t, z, 20.0, lambda t, z: 1.1 * law(t, z))
+    mean, forecast = expected(fed + more, z)
+    assert r._forecast_sink(z) == pytest.approx(forecast, rel=1e-6)
+    assert mean < r._forecast_sink(z) < r.sink
+    r.s.sink_from_flight_mean = False
+    assert r._forecast_sink(z) == r.sink

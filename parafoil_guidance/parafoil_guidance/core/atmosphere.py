@@ -14,3 +14,9 @@ C_E = 4.2559            # paper Sec. 2
 def density_kgpm3(z_m):
     """Density at altitude z (m), vectorised."""
     return C_H_KGPM3 * (1.0 - C_RHO_PER_M * np.asarray(z_m, dtype=float)) ** C_E
+
+
+def speed_scale(z_ref_m, z_m):
+    """A steady glide's airspeed and sink rate at z over those at z_ref: sqrt(rho(z_ref) / rho(z))
+    (the paper's model, Sec. 2: the glide keeps its dynamic pressure). Vectorised."""
+    return np.sqrt(density_kgpm3(z_ref_m) / density_kgpm3(z_m))

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .atmosphere import C_E, C_H_KGPM3, C_RHO_PER_M, density_kgpm3
+from .atmosphere import C_E, C_H_KGPM3, C_RHO_PER_M, density_kgpm3, speed_scale
 
 CF = C_E / 2.0 + 1.0
 
@@ -104,7 +104,7 @@ class DescentModel:
                                      * C_RHO_PER_M * CF)
 
     def _scale(self, z_m):
-        return np.sqrt(density_kgpm3(self.z0_m) / density_kgpm3(z_m))
+        return speed_scale(self.z0_m, z_m)
 
     def airspeed_mps(self, z_m):
         return self.airspeed0_mps * self._scale(z_m)

@@ -11,6 +11,7 @@ from parafoil_common.core.settings import setting
 from parafoil_common.core.timebase import TIME_TOLERANCE_S
 from parafoil_common.core.vehicle_scales import VehicleScales
 
+from .atmosphere import speed_scale
 from .model import DescentModel, shear_denominator
 from .problem import DEFAULT_NODES, NODES_RANGE, GuidanceProblem, KeepOutZone, ProblemError, Weights
 from .range_forecast import RangeForecastSpread
@@ -56,6 +57,9 @@ class ReplanSettings:
     final_approach_replan_cap: bool = setting(False, "replans made inside the final approach keep its turn-rate "
                                                      "bound too (false: they steer with the full planning bound; "
                                                      "the plans before it made the vehicle line up)")
+    sink_from_flight_mean: bool = setting(True, "the time to go from the flight's mean sink rate (density-"
+                                                "normalized) plus the filtered sink's departure from it, decaying "
+                                                "over the gust correlation time; false: the filtered sink alone")
     filter_time_constants: float = setting(7.5, "low-pass time constant of the measured airspeed and sink rate, "
                                                  "in turn time constants", 0.01, 1000.0)
     target_x_m: float = setting(0.0, "target east (m, map)", -1e5, 1e5, in_flight=True)
@@ -121,6 +125,7 @@ class Replanner:
         self.t_last = -math.inf
         self.airspeed = None
         self.sink = None
+        self._sink_sum, self._sink_n = 0.0, 0
         self.t_filter = None
         self.history: list[PlanRecord] = []
         self.last_error = ""
@@ -140,6 +145,7 @@ class Replanner:
         self.scales = scales
         self.t_last = -math.inf
         self.t_filter, self.airspeed, self.sink = None, None, None
+        self._sink_sum, self._sink_n = 0.0, 0
         self.range_spread.reset()
 
     @property
@@ -192,6 +198,7 @@ class Replanner:
         side with no authority left keeps a sliver (0.002 rad/s): the plan can fly straight. The
         energy margin goes: it is spent by symmetric braking, which a jammed brake no longer allows."""
         f, cap, sliver = self.s.authority_fraction, self.max_turn_rate_rps, 0.002
+        self._sink_sum, self._sink_n = 0.0, 0    # the jammed brake sets a new glide: its own mean
         self.turn_bounds = (max(-cap, min(f * min_rps, -sliver)), min(cap, max(f * max_rps, sliver)))
         self.t_last = -math.inf
 
@@ -227,7 +234,7 @@ class Replanner:
         return self.update(nav.t, nav.position_m, nav.velocity_mps, nav.heading_rad, wind,
                            force=self.nav_filter.fix_returned, yaw_rate_rps=nav.yaw_rate_rps)
 
-    def _filter(self, t, airspeed, sink):
+    def _filter(self, t, airspeed, sink, z):
         """Low-pass of the measured airspeed and sink rate, at the identified vehicle's lag (it
         starts when the identification ends: set_vehicle)."""
         if self.t_filter is None:
@@ -238,6 +245,25 @@ class Replanner:
             self.airspeed += a * (airspeed - self.airspeed)
             self.sink += a * (sink - self.sink)
         self.t_filter = t
+        self._sink_sum += sink / float(speed_scale(0.0, z))     # the sink at sea-level density
+        self._sink_n += 1
+
+    def _forecast_sink(self, z):
+        """The sink rate the rest of the descent will fly on average (m/s, at altitude z). The
+        filtered sink follows the gusts' effect on the glide for a filter time constant, and a
+        plan made with it flies that departure all the way down: the time to go then jumps from
+        one replan to the next, and a surplus seen once is spent while the deficit seen next
+        cannot be recovered. The departure from the flight's mean (density-normalized, since the
+        identification or a jam) is a gust's; its expected average over the time to go T decays
+        as (tau / T) (1 - exp(-T / tau)), tau the gust correlation time the wind estimator uses."""
+        if not self.s.sink_from_flight_mean or self._sink_n == 0:
+            return self.sink
+        mean = self._sink_sum / self._sink_n * float(speed_scale(0.0, z))
+        t_go = float(DescentModel(z, 1.0, mean).time_at_altitude_s(0.0))
+        if not t_go > 0.0:
+            return self.sink
+        tau = self.wind_estimator.gust_tau_s
+        return mean + (self.sink - mean) * tau / t_go * (1.0 - math.exp(-t_go / tau))
 
     def planning_wind(self, wind, z):
         """Known profile + optional in-flight corrections (the wind the plan is made for)."""
@@ -248,7 +274,7 @@ class Replanner:
 
     def _time_to_go_s(self, z):
         """Time to touchdown at the filtered sink rate (s)."""
-        return float(DescentModel(z, 1.0, self.sink).time_at_altitude_s(0.0))
+        return float(DescentModel(z, 1.0, self._forecast_sink(z)).time_at_altitude_s(0.0))
 
     def _planning_sink(self, z, d, t_rem=None):
         """t_rem: the time to go at the filtered sink (s), when the caller has it."""
@@ -256,14 +282,15 @@ class Replanner:
         if self.turn_bounds is not None:
             m = 0.0   # after a jam the symmetric brake cannot burn a surplus: plan with the time there is
         m *= self.gust_scale()
+        sink = self._forecast_sink(z)
         if m <= 0.0:
-            return self.sink
+            return sink
         if t_rem is None:
             t_rem = self._time_to_go_s(z)
         if t_rem <= t_floor:
-            return self.sink
+            return sink
         # t(z) scales as 1 / sink_rate exactly (closed form), so this sets the planned time to go
-        return self.sink * t_rem / (t_floor + (t_rem - t_floor) * (1.0 - m))
+        return sink * t_rem / (t_floor + (t_rem - t_floor) * (1.0 - m))
 
     def _solve(self, problem):
         return self.planner.solve(problem, warm_start=self.plan,
@@ -313,7 +340,7 @@ class Replanner:
         if self.s.estimate_gust:
             air = self.wind_estimator.airspeed_mps
         if air > 0.5 and sink > 0.1 and self.scales is not None:
-            self._filter(t, air, sink)
+            self._filter(t, air, sink, z)
         if self.scales is None:
             self.last_error = "waiting for the vehicle identification"
             return None

@@ -38,7 +38,7 @@ from parafoil_common.core import WindProfile
 from parafoil_common.core.settings import setting
 from parafoil_common.core.timebase import TIME_TOLERANCE_S
 
-from .atmosphere import density_kgpm3
+from .atmosphere import speed_scale
 
 
 @dataclass
@@ -112,7 +112,7 @@ class WindEstimator:
         """V_a(z) / V_ref: sqrt(rho(z_ref) / rho(z)), 1 without altitudes."""
         if z_m is None or self.z_ref is None:
             return 1.0
-        return math.sqrt(float(density_kgpm3(self.z_ref)) / float(density_kgpm3(z_m)))
+        return float(speed_scale(self.z_ref, z_m))
 
     def update(self, t, ground_velocity_en, heading_rad, profile_wind_en, airspeed_guess_mps, z_m=None,
                turn_fraction=None):
