@@ -81,3 +81,31 @@ def test_turn_map_does_not_depend_on_timestamp_rounding():
         a.update(t, da, yaw, ff)
         b.update(round(t, 9) + (1e-12 if k % 2 else -1e-12), da, yaw, ff)
     assert a.k == pytest.approx(b.k, abs=1e-9) and a.b == pytest.approx(b.b, abs=1e-9)
+
+
+def test_an_unknown_crosswind_leaves_the_closed_form_standing_cross_track_error():
+    """Independent expectation: C1 in a steady crosswind dw the plan did not know settles where the
+    turn-rate command is zero while the vehicle crabs asin(dw / V) against it: k_heading asin(dw / V)
+    / k_cross = 4 zeta^2 asin(dw / V) V / k_heading off the path. A kinematic canopy (first-order
+    turn lag) flying a straight plan due east in a 0.5 m/s north wind, at two damping ratios."""
+    import math
+
+    import numpy as np
+    from parafoil_common.core import NavState, ReferenceTrajectory
+    v = VehicleScales(turn_gain_rps=0.12, turn_bias_rps=0.0, turn_time_constant_s=0.9, speed_mps=17.0,
+                      sink_rate_mps=7.6)
+    t = np.linspace(0.0, 250.0, 41)
+    ref = ReferenceTrajectory(t=t, x=17.0 * t, y=0 * t, z=2000.0 - 7.6 * t, heading=0 * t, turn_rate=0 * t[:-1],
+                              airspeed=17.0 + 0 * t)
+    for zeta in (1.25, 0.7):
+        c = TrackingController(ControllerGains(cross_track_damping=zeta), v)
+        x = y = psi = rate = 0.0
+        dt = 0.05
+        for k in range(int(240.0 / dt)):
+            vel = np.array([17.0 * math.cos(psi), 17.0 * math.sin(psi) + 0.5, -7.6])
+            cmd = c.follow(NavState(k * dt, np.array([x, y, 1900.0]), vel, psi, rate), ref)
+            rate += (cmd.turn_rate_cmd_rps - rate) * dt / v.turn_time_constant_s
+            psi += rate * dt
+            x, y = x + vel[0] * dt, y + vel[1] * dt
+        k_heading = 0.32 / 0.9
+        assert y == pytest.approx(4.0 * zeta ** 2 * math.asin(0.5 / 17.0) * 17.0 / k_heading, rel=0.02)

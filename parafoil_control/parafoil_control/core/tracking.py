@@ -34,8 +34,10 @@ class ControllerGains:
     heading_gain_tau: float = setting(0.32, "heading gain x turn lag: k_heading = this / tau; 0.32 damps the "
                                            "heading loop (a first-order turn lag) at ~0.9", 0.0, 5.0,
                                       in_flight=True)
-    cross_track_damping: float = setting(1.25, "damping ratio of the cross-track loop: k_cross = k_heading^2 / "
-                                              "(4 zeta^2 V)", 0.1, 10.0, in_flight=True)
+    cross_track_damping: float = setting(0.7, "damping ratio of the cross-track loop: k_cross = k_heading^2 / "
+                                             "(4 zeta^2 V); a wind the plan did not know holds the vehicle "
+                                             "4 zeta^2 V / k_heading off the path per rad of crab", 0.1, 10.0,
+                                         in_flight=True)
     cross_sat_radii: float = setting(1.7, "cross-track error clip, in min turn radii: larger errors are the "
                                           "replanner's job", 0.01, 100.0, in_flight=True)
     feedback_authority: float = setting(0.95, "feedback turn-rate limit, fraction of the identified turn gain; "
