@@ -125,7 +125,7 @@ class Replanner:
         self.t_last = -math.inf
         self.airspeed = None
         self.sink = None
-        self._sink_sum, self._sink_n = 0.0, 0
+        self._restart_sink_mean()
         self.t_filter = None
         self.history: list[PlanRecord] = []
         self.last_error = ""
@@ -145,7 +145,7 @@ class Replanner:
         self.scales = scales
         self.t_last = -math.inf
         self.t_filter, self.airspeed, self.sink = None, None, None
-        self._sink_sum, self._sink_n = 0.0, 0
+        self._restart_sink_mean()
         self.range_spread.reset()
 
     @property
@@ -198,7 +198,7 @@ class Replanner:
         side with no authority left keeps a sliver (0.002 rad/s): the plan can fly straight. The
         energy margin goes: it is spent by symmetric braking, which a jammed brake no longer allows."""
         f, cap, sliver = self.s.authority_fraction, self.max_turn_rate_rps, 0.002
-        self._sink_sum, self._sink_n = 0.0, 0    # the jammed brake sets a new glide: its own mean
+        self._restart_sink_mean()    # the jammed brake sets a new glide: its own mean
         self.turn_bounds = (max(-cap, min(f * min_rps, -sliver)), min(cap, max(f * max_rps, sliver)))
         self.t_last = -math.inf
 
@@ -248,6 +248,10 @@ class Replanner:
         self._sink_sum += sink / float(speed_scale(0.0, z))     # the sink at sea-level density
         self._sink_n += 1
 
+    def _restart_sink_mean(self):
+        """The flight's mean sink (_forecast_sink) starts again from the next sample."""
+        self._sink_sum, self._sink_n = 0.0, 0   # sum of sea-level sinks (m/s), samples
+
     def _forecast_sink(self, z):
         """The sink rate the rest of the descent will fly on average (m/s, at altitude z). The
         filtered sink follows the gusts' effect on the glide for a filter time constant, and a
@@ -273,11 +277,11 @@ class Replanner:
                                                  bias=self.s.estimate_wind_bias)
 
     def _time_to_go_s(self, z):
-        """Time to touchdown at the filtered sink rate (s)."""
+        """Time to touchdown at the forecast sink rate (_forecast_sink) (s)."""
         return float(DescentModel(z, 1.0, self._forecast_sink(z)).time_at_altitude_s(0.0))
 
     def _planning_sink(self, z, d, t_rem=None):
-        """t_rem: the time to go at the filtered sink (s), when the caller has it."""
+        """t_rem: the time to go at the forecast sink (s), when the caller has it."""
         m, t_floor = self.s.time_margin, d["time_margin_floor_s"]
         if self.turn_bounds is not None:
             m = 0.0   # after a jam the symmetric brake cannot burn a surplus: plan with the time there is
