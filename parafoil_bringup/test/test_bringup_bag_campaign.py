@@ -67,6 +67,35 @@ def test_default_campaign_file_is_the_default():
     assert fe["forecast_bias_mps"] == [1.0, 1.0] and fe["forecast_random_mps"] == [0.5, 0.5]
 
 
+def test_the_paper_variants_are_the_paper_campaign_and_their_changes():
+    """A `base:` file's keys come first, then the file's own: each variant of campaign_paper.yaml
+    is that campaign with exactly the keys it states (the paper's conditions, issue 14)."""
+    paper = load_campaign(os.path.join(CONFIG, "campaign_paper.yaml"))
+    perfect, single = {"wind_knowledge": "perfect"}, {"single_reference": True}
+    for name, change in (("wind_known", perfect), ("single_reference", single),
+                         ("wind_known_single_reference", {**perfect, **single})):
+        assert load_campaign(os.path.join(CONFIG, f"campaign_paper_{name}.yaml")) == dict(paper, **change), name
+    assert paper["vehicle"] != load_campaign()["vehicle"]     # the base's vehicle, not the default's
+
+
+def test_a_campaign_base_is_relative_to_its_file_and_a_cycle_is_an_error(tmp_path):
+    sub = tmp_path / "sub"
+    sub.mkdir()
+    (sub / "a.yaml").write_text(yaml.safe_dump({"base": "../b.yaml", "turbulence": "none"}))
+    (tmp_path / "b.yaml").write_text(yaml.safe_dump({"turbulence": "severe", "release_altitude_m": 300.0}))
+    cfg = load_campaign(str(sub / "a.yaml"))
+    assert cfg["turbulence"] == "none" and cfg["release_altitude_m"] == [300.0, 300.0]
+    (tmp_path / "b.yaml").write_text(yaml.safe_dump({"base": "sub/a.yaml"}))
+    with pytest.raises(CampaignError, match="cycle"):
+        load_campaign(str(sub / "a.yaml"))
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump({"base": "missing.yaml"}))
+    with pytest.raises(CampaignError, match="cannot read campaign file"):
+        load_campaign(str(tmp_path / "c.yaml"))
+    (tmp_path / "d.yaml").write_text(yaml.safe_dump({"base": 3}))
+    with pytest.raises(CampaignError, match="base must be"):
+        load_campaign(str(tmp_path / "d.yaml"))
+
+
 @pytest.mark.parametrize("bad,msg", [({"wind_speed_10m_mps": [3.0, 1.0]}, "low <= high"),
                                      ({"release_altitude_m": 5.0}, "above 20"),
                                      ({"turbulence": "hurricane"}, "turbulence"),

@@ -61,19 +61,38 @@ def _read(path):
     return data
 
 
+def _read_campaign(path, _chain=()):
+    """A campaign file's keys over those of the file its `base:` names (a path relative to it),
+    so a variant lists only what it changes from another campaign, not from the defaults. A
+    relative `vehicle:` is a file beside the campaign file that names it, if there is one. The
+    `cases:` of a multi-case file are campaign_cases()' own."""
+    data = _read(path)
+    data.pop("cases", None)
+    v = data.get("vehicle")
+    if isinstance(v, str) and not os.path.isabs(v):   # a vehicle file next to the campaign file
+        beside = os.path.join(os.path.dirname(os.path.abspath(path)), v)
+        if os.path.isfile(beside):
+            data["vehicle"] = beside
+    base = data.pop("base", None)
+    if base is None:
+        return data
+    if not isinstance(base, str) or not base:
+        raise CampaignError(f"campaign file {path}: base must be the path of a campaign file (got {base!r})")
+    base_path = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(path)), base))
+    chain = (*_chain, os.path.abspath(path))
+    if base_path in chain:
+        raise CampaignError(f"campaign file {path}: base {base!r} makes a cycle")
+    merged = _read_campaign(base_path, chain)
+    merged.update(data)
+    return merged
+
+
 def load_campaign(path=None, overrides=None):
     """The default campaign file, updated by a campaign file and then by a dict; validated."""
     defaults = _read(config_path(DEFAULT_FILE))
     cfg = copy.deepcopy(defaults)
     if path:
-        data = _read(path)
-        data.pop("cases", None)    # a multi-case file: campaign_cases() reads them
-        v = data.get("vehicle")
-        if isinstance(v, str) and not os.path.isabs(v):   # a vehicle file next to the campaign file
-            beside = os.path.join(os.path.dirname(os.path.abspath(path)), v)
-            if os.path.isfile(beside):
-                data["vehicle"] = beside
-        cfg.update(data)
+        cfg.update(_read_campaign(path))
     if overrides:
         cfg.update(overrides)
     unknown = set(cfg) - set(defaults)
