@@ -17,7 +17,8 @@ import numpy as np
 from parafoil_bringup.core.campaign import load_campaign, scenario
 from parafoil_bringup.core.closed_loop import run
 
-GATES_M = (150.0, 80.0, 40.0, 20.0, 10.0, 5.0)
+GATES_M = (300.0, 200.0, 150.0, 80.0, 40.0, 20.0, 10.0, 5.0)
+SHORT_LONG_M = 5.0     # a plan that ends this far short of (long past) the target, along the landing heading
 
 
 def one(args):
@@ -51,8 +52,8 @@ def main(argv=None):
     miss = np.array([r[0] for r in res])
     out = {"runs": a.runs, "median_miss_m": float(np.median(miss)), "p95_miss_m": float(np.percentile(miss, 95))}
     print(f"{a.runs} runs: median miss {out['median_miss_m']:.1f} m, p95 {out['p95_miss_m']:.1f} m")
-    print("gate | plan-predicted miss median / p95, its along mean (< 0 short) | touchdown vs plan end: "
-          "along mean +- std, cross mean +- std")
+    print(f"gate | plan-predicted miss median / p95, its along mean (< 0 short) | plans ending > {SHORT_LONG_M:g} m "
+          "short / long | touchdown vs plan end: along mean +- std, cross mean +- std")
     for g in GATES_M:
         r = np.array([x[1][g] for x in res if g in x[1]])
         if not len(r):
@@ -60,11 +61,15 @@ def main(argv=None):
         out[f"z{int(g)}"] = {"predicted_miss_median_m": float(np.median(r[:, 0])),
                              "predicted_miss_p95_m": float(np.percentile(r[:, 0], 95)),
                              "predicted_along_mean_m": float(r[:, 3].mean()),
+                             "predicted_along_median_m": float(np.median(r[:, 3])),
+                             "plans_short_fraction": float(np.mean(r[:, 3] < -SHORT_LONG_M)),
+                             "plans_long_fraction": float(np.mean(r[:, 3] > SHORT_LONG_M)),
                              "along_mean_m": float(r[:, 1].mean()), "along_std_m": float(r[:, 1].std()),
                              "cross_mean_m": float(r[:, 2].mean()), "cross_std_m": float(r[:, 2].std())}
         o = out[f"z{int(g)}"]
         print(f"{int(g):4d} m | {o['predicted_miss_median_m']:5.1f} / {o['predicted_miss_p95_m']:5.1f} m, "
               f"{o['predicted_along_mean_m']:+5.1f} m | "
+              f"{100 * o['plans_short_fraction']:3.0f} / {100 * o['plans_long_fraction']:3.0f} % | "
               f"{o['along_mean_m']:+5.1f} +- {o['along_std_m']:4.1f}, "
               f"{o['cross_mean_m']:+5.1f} +- {o['cross_std_m']:4.1f} m")
     print(json.dumps(out))
