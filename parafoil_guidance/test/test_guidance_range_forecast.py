@@ -87,8 +87,7 @@ def test_the_replanner_plans_the_airspeed_less_the_measured_spread():
         plan = r.update(t, (x, 0.0, z), (v, 0.0, -sink), 0.0, WindProfile.calm())
         if plan is not None:
             plans.append(plan)
-            go = float(DescentModel(z, 1.0, r._forecast_sink(z)).time_at_altitude_s(0.0))
-            forecasts.append((t, z, r.airspeed, go))
+            forecasts.append((t, z, r.airspeed, r._time_to_go_s(z)))
         t, x, z = t + dt, x + v * dt, z - sink * dt
     assert len(plans) >= 3
     (t0, z0_, v0, go0), (t1, z1, v1, go1) = forecasts[0], forecasts[1]
