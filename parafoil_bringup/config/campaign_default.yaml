@@ -6,6 +6,9 @@ release_altitude_m: [400.0, 600.0] # small-PADS drop heights (Snowflake flight t
 # release point: a computed air release point upwind of the target, dispersed; 60 deg either side
 release_distance_m: [100.0, 400.0]
 release_bearing_from_upwind_deg: [-60.0, 60.0]
+release_reach_spare: null          # a fraction: the distance drawn over release_distance_m is mapped onto the
+                                   # part of it inside the landing cone (the mean wind, the vehicle's trim glide)
+                                   # with that fraction of the air path to spare; null: the range as drawn
 heading_deg: [-180.0, 180.0]       # any heading at canopy opening
 # mean wind: 1/7-type power-law shear (exponent 0.1-0.2: unstable to stable surface layer,
 # e.g. IEC 61400-1 / ESDU 85020), with veer; 0.5-3 m/s at 10 m keeps the mean wind below the

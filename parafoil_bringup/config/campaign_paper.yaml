@@ -6,7 +6,11 @@
 # said so beside it.
 vehicle: heavy                     # the bundled 1555 kg class (heavy.yaml states its scaling)
 release_altitude_m: 1200.0         # the paper's H (the public notebook: H = 1200 m)
-release_distance_m: [300.0, 1500.0]         # our choice: up to the still-air glide range (L/D ~ 2.3 from 1200 m); with the drift, 5.3 % of the releases are beyond reach (docs/results.md)
+release_distance_m: [300.0, 1500.0]         # our choice: up to the still-air glide range (L/D ~ 2.3 from 1200 m)
+release_reach_spare: 0.2           # ... mapped into the paper's "landing cone" (the positions from which a feasible
+                                   # trajectory exists) with 20 % of the air path to spare: releases with less lose
+                                   # their reach in the identification manoeuvre and the turn to face the target
+                                   # (docs/results.md, 2026-12-17); null: the range as drawn, 3.8 % beyond any reach
 release_bearing_from_upwind_deg: [-180.0, 180.0]   # any bearing ("wide initial positions")
 heading_deg: [-180.0, 180.0]       # any heading
 wind_speed_10m_mps: [3.0, 6.0]     # our choice: "strong" against the ~18 m/s airspeed, with shear

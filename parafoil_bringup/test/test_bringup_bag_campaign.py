@@ -1,4 +1,5 @@
 """Bag writer (rosbag2 layout, definitions) and campaign files, against independent references."""
+import math
 import os
 import re
 
@@ -133,6 +134,31 @@ def test_scenarios_depend_on_the_seed_only_and_respect_the_ranges():
         sc = scenario(cfg, s, "scp")
         assert 400.0 <= sc.z_m <= 600.0 and 0.5 <= sc.wind_speed_mps <= 3.0
         assert 100.0 - 1e-9 <= (sc.x_m ** 2 + sc.y_m ** 2) ** 0.5 <= 400.0 + 1e-9
+
+
+def test_releases_within_reach_keep_their_spare_and_the_other_draws():
+    """release_reach_spare maps each drawn distance into the landing cone along its bearing (the
+    cone's own geometry, parafoil_sim test_sim_scenario); every other draw stays the run's own."""
+    from parafoil_sim.core.scenario import landing_cone, truth_wind
+    over = {"vehicle": "heavy", "release_altitude_m": 1200.0, "release_distance_m": [300.0, 1500.0],
+            "release_bearing_from_upwind_deg": [-180.0, 180.0], "wind_speed_10m_mps": [3.0, 6.0]}
+    free, kept = load_campaign(overrides=over), load_campaign(overrides=dict(over, release_reach_spare=0.2))
+    moved = 0
+    for s in range(40):
+        a, b = scenario(free, s, "scp"), scenario(kept, s, "scp")
+        assert (a.z_m, a.wind_speed_mps, a.heading_rad, a.mass_factor) == (b.z_m, b.wind_speed_mps, b.heading_rad,
+                                                                            b.mass_factor)
+        assert math.atan2(a.y_m, a.x_m) == pytest.approx(math.atan2(b.y_m, b.x_m))       # the same bearing
+        cone = landing_cone(b.vehicle, b.z_m, truth_wind(b), 0.2, b.mass_factor)
+        need = math.hypot(b.x_m + cone.drift_m[0], b.y_m + cone.drift_m[1])
+        assert need <= 0.8 * cone.air_path_m * (1 + 1e-9)
+        d_a, d_b = math.hypot(a.x_m, a.y_m), math.hypot(b.x_m, b.y_m)
+        assert d_b <= d_a + 1e-9 and (d_b >= 300.0 - 1e-9 or need == pytest.approx(0.8 * cone.air_path_m))
+        moved += d_b < d_a - 1e-6
+    assert moved > 0              # the strong wind puts some downwind releases out of reach
+    for bad in (1.0, -0.1, "some", True):
+        with pytest.raises(CampaignError, match="release_reach_spare"):
+            load_campaign(overrides={"release_reach_spare": bad})
 
 
 def test_a_campaign_whose_runs_all_raise_still_writes_its_summary(tmp_path, monkeypatch, capsys):

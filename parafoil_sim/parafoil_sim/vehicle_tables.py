@@ -10,18 +10,13 @@ import os
 import re
 import sys
 
-from .core.environment.wind import TurbulenceSettings
-from .core.simulator import InitialState, SimConfig, Simulator
+from .core.scenario import steady_flight
 from .core.vehicle import VehicleError, bundled_vehicles, load_vehicle
 
 
 def steady(vehicle, left, right, settle_s=40.0):
-    sim = Simulator(SimConfig(vehicle=vehicle, turbulence=TurbulenceSettings(level="none"),
-                              initial=InitialState(z_m=300.0 + 6.0 * settle_s)))
-    sim.step(left, right, settle_s)
-    tr = sim.truth()
-    v = tr["velocity_mps"]
-    return -tr["yaw_rate_rps"], math.hypot(v[0], v[1]), -v[2]
+    """(turn rate rad/s, + right; horizontal speed; sink) settled at fixed brakes, still air, ~300 m."""
+    return steady_flight(vehicle, left, right, settle_s)[:3]
 
 
 def main(argv=None):

@@ -17,6 +17,7 @@ from parafoil_control.core import ControllerGains
 from parafoil_guidance.core import ReplanSettings
 from parafoil_guidance.core.energy_management import EmSettings
 from parafoil_guidance.core.wind_estimator import WindEstimatorSettings
+from parafoil_sim.core.scenario import landing_cone, truth_wind
 from parafoil_sim.core.vehicle import VehicleError, resolve_vehicle
 
 from .closed_loop import Scenario
@@ -118,6 +119,10 @@ def load_campaign(path=None, overrides=None):
     cfg["faults"] = _faults(cfg.get("faults") or {})
     if cfg["wind_knowledge"] not in ("forecast", "perfect"):
         raise CampaignError(f"wind_knowledge must be forecast|perfect (got {cfg['wind_knowledge']!r})")
+    spare = cfg["release_reach_spare"]
+    if spare is not None and (isinstance(spare, bool) or not isinstance(spare, (int, float))
+                              or not 0.0 <= spare < 1.0):
+        raise CampaignError(f"release_reach_spare must be null or a fraction in [0, 1) (got {spare!r})")
     if not isinstance(cfg["single_reference"], bool):
         raise CampaignError(f"single_reference must be true|false (got {cfg['single_reference']!r})")
     for k, settings in _SETTINGS.items():
@@ -211,7 +216,7 @@ def scenario(cfg, seed, guidance):
     bias_dir = rng.uniform(0.0, 2.0 * math.pi)
     mass_factor = u("mass_factor")      # (the draws keep their order: run k's scenario never changes)
     z0 = u("release_altitude_m")
-    return Scenario(
+    scn = Scenario(
         seed=int(seed), guidance=guidance, vehicle=cfg["vehicle"], mass_factor=mass_factor,
         x_m=dist * math.cos(bearing), y_m=dist * math.sin(bearing), z_m=z0,
         heading_rad=math.radians(u("heading_deg")), wind_speed_mps=u("wind_speed_10m_mps"),
@@ -223,6 +228,26 @@ def scenario(cfg, seed, guidance):
         wind_estimator=dict(cfg["wind_estimator"]), em=dict(cfg["em"]), wind_knowledge=cfg["wind_knowledge"],
         single_reference=cfg["single_reference"], **_fault_draws(cfg, seed, z0),
     )
+    if cfg["release_reach_spare"] is not None:
+        dist = _within_reach(cfg, scn, bearing, dist)
+        scn.x_m, scn.y_m = dist * math.cos(bearing), dist * math.sin(bearing)
+    return scn
+
+
+def _within_reach(cfg, scn, bearing, dist):
+    """The release distance drawn over release_distance_m, mapped onto the part of that range from
+    which the target stays within the landing cone (parafoil_sim LandingCone) with
+    release_reach_spare of the air path to spare, along the drawn bearing: a computed air release
+    point's dispersion, never a release no guidance could bring home. Where the cone ends inside
+    the range's low end, the release is at the cone's edge."""
+    lo, hi = cfg["release_distance_m"]
+    ds_trim = cfg["gains"].get("ds_trim", ControllerGains().ds_trim)
+    cone = landing_cone(scn.vehicle, scn.z_m, truth_wind(scn), ds_trim, scn.mass_factor)
+    edge = cone.distance_to_edge_m(bearing, cfg["release_reach_spare"])
+    if edge <= lo:
+        return edge
+    top = min(hi, edge)
+    return lo + (dist - lo) * (top - lo) / (hi - lo) if hi > lo else lo
 
 
 def statistics(runs):

@@ -4,6 +4,7 @@ Used by the sim node and by the closed-loop runner, so both fly the same plant f
 parameters. The wind the guidance may know (``known_wind``) is the truth's mean profile plus a
 forecast error; the truth adds Dryden turbulence inside the simulator.
 """
+import functools
 import math
 from dataclasses import dataclass
 
@@ -11,6 +12,7 @@ import numpy as np
 from parafoil_common.core import WindProfile
 from parafoil_common.core.settings import described_fields, setting
 
+from .environment import atmosphere
 from .environment.wind import TurbulenceSettings, power_law_profile
 from .faults import Faults
 from .simulator import InitialState, NavNoise, SimConfig, Simulator, random_streams
@@ -120,3 +122,61 @@ def build_sim(scn: FlightConditions, truth: WindProfile) -> Simulator:
         nav_noise=NavNoise(scn.nav_position_std_m, scn.nav_velocity_std_mps, scn.nav_heading_std_rad,
                            scn.nav_latency_s),
         seed=scn.seed, faults=scn.faults()))
+
+
+def steady_flight(vehicle, left, right, settle_s=40.0, z_m=300.0):
+    """The plant settled at fixed brakes in still air, released 6 m/s x settle_s above z_m: (turn rate
+    rad/s, + right; horizontal speed m/s; sink m/s; altitude m where it was measured). vehicle_tables' tables and
+    the landing cone read the vehicle's glide from here, not from a file's number."""
+    sim = Simulator(SimConfig(vehicle=vehicle, turbulence=TurbulenceSettings(level="none"),
+                              initial=InitialState(z_m=z_m + 6.0 * settle_s)))
+    sim.step(left, right, settle_s)
+    tr = sim.truth()
+    v = tr["velocity_mps"]
+    return -tr["yaw_rate_rps"], math.hypot(v[0], v[1]), -v[2], float(tr["position_m"][2])
+
+
+@functools.lru_cache(maxsize=32)
+def _trim_glide(vehicle, ds_trim):
+    """(horizontal speed, sink, density where measured) of the straight glide at the symmetric brake."""
+    _, speed, sink, z = steady_flight(load_vehicle(vehicle), ds_trim, ds_trim)
+    return speed, sink, atmosphere.density_kgpm3(z)
+
+
+@dataclass(frozen=True)
+class LandingCone:
+    """The releases from which the target (the origin) can still be reached gliding at a fixed
+    symmetric brake through the mean wind: the vehicle flies an air path of at most ``air_path_m``
+    (its glide ratio times the height; turns only shorten the reach) while the air mass drifts it by
+    ``drift_m``, so the release must lie within air_path_m of the point -drift_m upwind of the
+    target: the paper's "landing cone", the set of positions from which a feasible trajectory exists.
+    The turbulence, the turns and the identification manoeuvre are not in it: a release needs spare."""
+
+    drift_m: tuple           # (east, north) drift of the air mass over the descent
+    air_path_m: float        # the still-air glide path from the release height
+    descent_s: float         # the descent's duration at the trim sink
+
+    def distance_to_edge_m(self, bearing_rad, spare=0.0):
+        """How far from the target along the bearing (ENU angle of the release seen from the target)
+        a release still has `spare` of its air path to spare; 0 if none does (a drift that large)."""
+        ux, uy = math.cos(bearing_rad), math.sin(bearing_rad)
+        r = (1.0 - spare) * self.air_path_m
+        ud = ux * self.drift_m[0] + uy * self.drift_m[1]
+        disc = ud * ud - (self.drift_m[0] ** 2 + self.drift_m[1] ** 2) + r * r
+        return max(0.0, -ud + math.sqrt(disc)) if disc >= 0.0 else 0.0
+
+
+def landing_cone(vehicle: str, z_m: float, wind: WindProfile, ds_trim: float, mass_factor: float = 1.0,
+                 dz_m: float = 5.0) -> LandingCone:
+    """The landing cone of a release at z_m above the target in the mean wind, from the plant's
+    straight glide at ds_trim in still air (steady_flight): the speeds scale with sqrt(wing loading /
+    density) (the glide ratio stays), the drift is the wind integrated over the descent's time."""
+    speed, sink, rho_ref = _trim_glide(vehicle, float(ds_trim))
+    z = np.arange(0.5 * dz_m, z_m, dz_m)
+    dz = np.full(z.shape, dz_m)
+    if z.size:
+        dz[-1] = z_m - (z[-1] - 0.5 * dz_m)
+    rho = np.array([atmosphere.density_kgpm3(float(h)) for h in z])
+    dt = dz / (sink * np.sqrt(mass_factor * rho_ref / rho))
+    drift = (wind(z) * dt[:, None]).sum(axis=0)
+    return LandingCone((float(drift[0]), float(drift[1])), float(speed / sink * z_m), float(dt.sum()))
