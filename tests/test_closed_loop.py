@@ -2,6 +2,7 @@
 import math
 
 import numpy as np
+import pytest
 from parafoil_bringup.core.closed_loop import Scenario, known_wind, run, truth_wind
 
 
@@ -76,3 +77,20 @@ def test_perfect_wind_knowledge_plans_with_the_realized_wind():
     perfect = [run(scenario(load_campaign(overrides={"wind_knowledge": "perfect"}), s, "scp"))["miss_m"]
                for s in range(12)]
     assert np.median(perfect) < 0.7 * np.median(forecast), (perfect, forecast)
+
+
+@pytest.mark.parametrize("guidance", ["scp", "em"])
+def test_one_shared_navigation_filter_flies_as_two(monkeypatch, guidance):
+    """The closed loop runs the guidance's and the controller's navigation filters as one
+    (SharedNavFilter); with each node's own filter, as in ROS, the flight is the same to the bit
+    (navigation noise and outliers on)."""
+    from parafoil_bringup.core import closed_loop
+    scn = dict(seed=5, z_m=160.0, x_m=160.0, y_m=30.0, guidance=guidance, nav_position_std_m=0.3,
+               nav_heading_std_rad=0.02, nav_outlier_rate_hz=0.5)
+    shared = run(Scenario(**scn))
+    monkeypatch.setattr(closed_loop, "_share_navigation_filter", lambda guidance, ctrl: None)
+    separate = run(Scenario(**scn))
+    for k in ("miss_m", "heading_error_deg", "touchdown_x_m", "touchdown_y_m", "flight_time_s", "replans", "flags"):
+        assert separate[k] == shared[k], k
+    assert np.array_equal(np.array(separate["trajectory"]), np.array(shared["trajectory"]), equal_nan=True)
+    assert any(f.startswith("nav_outliers:") for f in shared["flags"])     # the gate was exercised

@@ -93,3 +93,29 @@ def test_no_covariance_wind_up_on_a_long_straight_leg():
         y = start[1] - VA / 0.05 * (math.cos(h) - math.cos(psi)) + WIND[1] * 0.1 * k
         worst = max(worst, math.hypot(out.position_m[0] - x, out.position_m[1] - y))
     assert worst < 0.1 * VA * 10.0               # within 10 % of the 70 m flown
+
+
+def test_a_shared_filter_answers_both_consumers_as_two_filters_would():
+    """SharedNavFilter (the closed loop's guidance and controller on one filter): fixes, outliers and
+    an outage, each sample handed in twice, give exactly the samples, modes and counts of two
+    separate NavFilters fed the same sequence."""
+    from parafoil_common.core.navigation import SharedNavFilter
+    rng = np.random.default_rng(3)
+    first, second, shared = NavFilter(), NavFilter(), SharedNavFilter()
+    for k in range(400):
+        nav = truth(0.1 * k)
+        if 150 <= k < 200:
+            nav = lost(nav)
+        elif k % 37 == 0:
+            nav = NavState(nav.t, nav.position_m + rng.normal(0.0, 30.0, 3), nav.velocity_mps, nav.heading_rad,
+                           nav.yaw_rate_rps)
+        for separate in (first, second):
+            want = separate.update(nav)
+            got = shared.update(nav)
+            assert got.t == want.t and got.heading_rad == want.heading_rad
+            assert np.array_equal(got.position_m, want.position_m) and np.array_equal(got.velocity_mps,
+                                                                                    want.velocity_mps)
+            assert (shared.mode, shared.fix_returned) == (separate.mode, separate.fix_returned)
+    assert (shared.outliers, shared.dead_reckoned) == (first.outliers, first.dead_reckoned) == (
+        second.outliers, second.dead_reckoned)
+    assert shared.outliers > 0 and shared.dead_reckoned == 50

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from parafoil_common.core import HeadingCommand, NavState, WindProfile, landing_errors
+from parafoil_common.core.navigation import SharedNavFilter
 from parafoil_common.core.wire import (
     brake_state_as_received,
     heading_command_as_received,
@@ -99,6 +100,12 @@ def fly_with_perfect_wind(scn: Scenario, observer=None, controller=None) -> dict
     return res
 
 
+def _share_navigation_filter(guidance, ctrl):
+    """The guidance's and the controller's navigation filters (one per node in ROS, fed the same
+    samples) are one filter here: SharedNavFilter, the same flight to the bit at half the cost."""
+    guidance.nav_filter = ctrl.nav_filter = SharedNavFilter()
+
+
 def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None,
         controller: TrackingController | None = None) -> dict:
     """Fly one scenario to touchdown. observer(t, nav, guidance, sim), if given, is called at
@@ -122,6 +129,7 @@ def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None,
     # identifies the vehicle first
     ctrl = controller if controller is not None else TrackingController(ControllerGains(**scn.gains))
     guidance = make_guidance(scn.guidance, replan=scn.replan, wind_estimator=scn.wind_estimator, em=scn.em)
+    _share_navigation_filter(guidance, ctrl)
     psi_f = guidance.landing_heading(wind)
     if guidance_wind is not None:
         wind = guidance_wind

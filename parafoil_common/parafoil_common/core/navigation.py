@@ -171,3 +171,21 @@ class NavFilter:
                        nav.roll_rad, nav.pitch_rad)
         self._last = out
         return out
+
+
+class SharedNavFilter(NavFilter):
+    """One NavFilter for the guidance and the controller of one process (the closed loop). In ROS
+    each node runs its own on the same odometry, and two filters fed the same samples are the same
+    filter: a sample handed in again is answered from its first update, so each consumer sees
+    exactly what its own filter would, at the cost of one."""
+
+    def __init__(self):
+        super().__init__()
+        self._seen = None          # the last sample updated on (held: identity is the test)
+        self._answer = None
+
+    def update(self, nav: NavState) -> NavState:
+        if nav is self._seen:
+            return self._answer
+        self._seen, self._answer = nav, super().update(nav)
+        return self._answer

@@ -39,6 +39,9 @@ class WindProfile:
 
     def __call__(self, z_m):
         """Wind at altitude(s) z: array of shape z.shape + (2,)."""
+        if isinstance(z_m, float):   # one altitude, every control step: the same numbers without np.stack
+            return np.array([np.interp(z_m, self.altitude_m, self.east_mps),
+                             np.interp(z_m, self.altitude_m, self.north_mps)])
         z = np.asarray(z_m, dtype=float)
         e = np.interp(z, self.altitude_m, self.east_mps)
         n = np.interp(z, self.altitude_m, self.north_mps)

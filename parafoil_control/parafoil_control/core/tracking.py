@@ -21,7 +21,10 @@ from .identification import TurnIdentification
 
 
 def finite(*xs):
-    return all(isinstance(x, (int, float)) and math.isfinite(x) for x in xs)
+    for x in xs:   # (a loop, not all() over a generator: called ~20 times per control step)
+        if not (isinstance(x, (int, float)) and math.isfinite(x)):
+            return False
+    return True
 
 
 @dataclass

@@ -45,6 +45,10 @@ SHEAR_DENOMINATOR_BOUNDS = (0.5, 1.5)
 def shear_denominator(air_velocity_mps, wind, z_m):
     """1 + V_a . w'(z) / g (bounded): the still-air sink rate over the sink flown in the gradient.
     air_velocity_mps: horizontal air velocity (..., 2) ENU; wind: callable z -> (..., 2)."""
+    if isinstance(z_m, float):   # one altitude (the sink filter, every step): the same sums in floats
+        dw = wind(z_m + 0.5) - wind(z_m - 0.5)
+        d = 1.0 + (air_velocity_mps[0] * dw[0] + air_velocity_mps[1] * dw[1]) / G_MPS2
+        return min(max(d, SHEAR_DENOMINATOR_BOUNDS[0]), SHEAR_DENOMINATOR_BOUNDS[1])
     z = np.asarray(z_m, dtype=float)
     dw = wind(z + 0.5) - wind(z - 0.5)                           # per metre (central difference)
     return np.clip(1.0 + np.sum(np.asarray(air_velocity_mps) * dw, axis=-1) / G_MPS2, *SHEAR_DENOMINATOR_BOUNDS)
