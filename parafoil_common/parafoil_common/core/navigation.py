@@ -97,7 +97,7 @@ class NavFilter:
             Pphi = self._P @ phi
             k = Pphi / (VELOCITY_FORGETTING + phi @ Pphi)
             self._theta = self._theta + k * (y - phi @ self._theta)
-            self._P = (self._P - np.outer(k, Pphi)) / VELOCITY_FORGETTING
+            self._P = (self._P - k[:, None] * Pphi[None, :]) / VELOCITY_FORGETTING   # (np.outer's product)
         # no covariance wind-up: on a long straight leg forgetting inflates P along the direction
         # the data do not excite, and the next small heading change then throws the split of
         # V_air and w far off; P is kept within its initial size

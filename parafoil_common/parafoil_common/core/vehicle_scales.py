@@ -94,11 +94,12 @@ def fit_turn_response(t, da, yaw_rate):
         raise ValueError("fit_turn_response: needs at least 10 finite samples")
     dt = float(np.median(np.diff(t)))
     best = None
+    # the trim and initial-rate columns do not depend on the dead time: made once per tau
+    fixed = [(first_order(np.ones_like(da), dt, tau), np.exp(-(t - t[0]) / tau)) for tau in TAU_GRID_S]
     for d in range(min(MAX_DELAY_SAMPLES, t.size // 4) + 1):
         u = np.concatenate([np.zeros(d), da[:t.size - d]])
-        for tau in TAU_GRID_S:
-            phi = np.column_stack([first_order(-u, dt, tau), first_order(np.ones_like(u), dt, tau),
-                                   np.exp(-(t - t[0]) / tau)])
+        for tau, (trim, start) in zip(TAU_GRID_S, fixed):
+            phi = np.column_stack([first_order(-u, dt, tau), trim, start])
             theta, *_ = np.linalg.lstsq(phi, r, rcond=None)
             sse = float(np.sum((phi @ theta - r) ** 2))
             if best is None or sse < best[0]:
