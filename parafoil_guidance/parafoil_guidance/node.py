@@ -236,7 +236,8 @@ class GuidanceNode(Node):
             msg = (f"plan {self.plans} at t={t:.1f} s z={pos[2]:.0f} m: {plan.iterations} it, "
                    f"{plan.solve_time_s * 1e3:.1f} ms, miss {plan.terminal_miss_m:.1f} m, {plan.status}, "
                    f"reach margin {self.guidance.reach_margin * 100:.1f} %"
-                   + (", final approach released" if self.guidance.final_approach_released else ""))
+                   + (", final approach released" if self.guidance.final_approach_released else "")
+                   + (", beyond the planning turn bound" if self.guidance.authority_recovered else ""))
             if plan.status in ("converged", "max_iterations", "unreachable"):
                 self.get_logger().info(msg, throttle_duration_sec=10.0)
             else:
@@ -253,6 +254,7 @@ class GuidanceNode(Node):
                           status=plan.status, reachable_miss_lower_bound_m=plan.reachable_miss_lower_bound_m,
                           reach_margin=self.guidance.reach_margin,
                           final_approach_released=self.guidance.final_approach_released,
+                          authority_recovered=self.guidance.authority_recovered,
                           starts=plan.starts, keep_out_zones=len(self.guidance.keep_out),
                           keep_out_intrusion_m=plan.keep_out_intrusion_m)
         nav = self.guidance.nav_filter

@@ -181,3 +181,37 @@ def test_a_steady_glide_forecasts_its_own_sink_and_a_departure_decays_over_the_g
     assert mean < r._forecast_sink(z) < r.sink
     r.s.sink_from_flight_mean = False
     assert r._forecast_sink(z) == r.sink
+
+
+def _surplus_near(recovery):
+    """A 200-kg class canopy (k 0.152 rad/s, 11.1 m/s, 5.1 m/s sink) 255 m up, ~50 s from touchdown,
+    156 m from the target and flying away from it: ~550 m of air path to spend that close. A loop at the
+    planning bound (0.5 k) is 2 pi V / (0.5 k) = 918 m of path, longer than what is left; at 0.9 k it
+    is 510 m."""
+    k, v, sink, z, h0 = 0.152, 11.1, 5.1, 255.0, math.pi
+    scales = VehicleScales(turn_gain_rps=k, turn_bias_rps=0.0, turn_time_constant_s=0.6, speed_mps=v,
+                           sink_rate_mps=sink, identified_at_s=-100.0)
+    r = Replanner(ReplanSettings(target_heading_rad=0.0, authority_fraction_calm=0.5,
+                                 authority_fraction_recovery=recovery))
+    r.set_vehicle(scales)
+    vel = (v * math.cos(h0), v * math.sin(h0), -sink)
+    for i in range(int(r.derived()["filter_tau_s"] / 0.1) + 1):
+        r.update(0.1 * i, (-100.0, -120.0, z), vel, h0, WindProfile.calm())
+    return r
+
+
+def test_a_surplus_the_planning_bound_cannot_burn_is_planned_with_more_turn_authority():
+    """The planning bound keeps half the turn gain for the feedback, and then no path of the air
+    path left ends on the target: that plan misses by far more than 0.2 turn radii. Solved again at
+    up to 0.9 k, the plan reaches it, turning beyond the planning bound and within 0.9 k."""
+    bound, recovered = _surplus_near(None), _surplus_near(0.9)
+    k, v = 0.152, 11.1
+    d = recovered.derived()
+    path = v * DescentModel(255.0, 1.0, 5.1).time_at_altitude_s(0.0)
+    assert 2 * math.pi * v / d["max_turn_rate_rps"] > path > 2 * math.pi * v / d["recovery_turn_rate_rps"]
+    assert d["recovery_turn_rate_rps"] == pytest.approx(0.9 * k, rel=1e-12)
+    assert bound.plan.terminal_miss_m > 3.0 * d["final_approach_release_m"]
+    assert not bound.authority_recovered and recovered.authority_recovered
+    assert recovered.plan.terminal_miss_m < d["final_approach_release_m"]
+    rates = np.abs(np.asarray(recovered.plan.turn_rate))
+    assert rates.max() > 1.05 * d["max_turn_rate_rps"] and rates.max() <= 0.9 * k * (1 + 1e-6)

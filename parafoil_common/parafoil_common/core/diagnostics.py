@@ -21,6 +21,7 @@ SCHEMAS = {
         "iteration_times_ms": FLOAT_LIST, "cost": float, "terminal_miss_m": float,
         "terminal_heading_error_rad": float, "converged": bool, "status": str, "last_error": str,
         "reachable_miss_lower_bound_m": float, "reach_margin": float, "final_approach_released": bool,
+        "authority_recovered": bool,
         "starts": int, "keep_out_zones": int, "keep_out_intrusion_m": float,
         "output": str, "phase": str, "heading_cmd_rad": float, "nav_mode": str, "nav_outliers": int,
     },

@@ -54,6 +54,11 @@ class ReplanSettings:
                                                               "flown if it misses by at least 1 m less; NaN = "
                                                               "always keep the bound", none_as_nan=True, low=0.0,
                                                         high=100.0)
+    authority_fraction_recovery: float | None = setting(0.9, "a plan that still misses by more than "
+                                                             "final_approach_release_radii is solved again turning "
+                                                             "at up to this fraction of the identified turn gain, "
+                                                             "and flown if it misses by at least 1 m less; NaN = "
+                                                             "never", none_as_nan=True, low=0.0, high=1.0)
     final_approach_replan_cap: bool = setting(False, "replans made inside the final approach keep its turn-rate "
                                                      "bound too (false: they steer with the full planning bound; "
                                                      "the plans before it made the vehicle line up)")
@@ -136,6 +141,7 @@ class Replanner:
         self.range_spread = RangeForecastSpread()
         self.reach_margin = 0.0            # the airspeed fraction the newest problem was planned without
         self.final_approach_released = False   # the newest plan flies its final approach at the planning bound
+        self.authority_recovered = False       # the newest plan turns beyond the planning bound (_solve_recovered)
 
     def set_vehicle(self, scales: VehicleScales):
         """The vehicle the control identified: every vehicle-relative setting is derived from it and
@@ -181,6 +187,8 @@ class Replanner:
                 "final_approach_turn_rate_rps": self.s.final_approach_turn_fraction * k,
                 "final_approach_release_m": None if self.s.final_approach_release_radii is None
                 else self.s.final_approach_release_radii * air / k,
+                "recovery_turn_rate_rps": None if self.s.authority_fraction_recovery is None
+                else self.s.authority_fraction_recovery * k,
                 "filter_tau_s": self.s.filter_time_constants * tau,
                 "margin_gust_reference_mps": None if self.s.margin_gust_reference is None
                 else self.s.margin_gust_reference * air,
@@ -311,14 +319,39 @@ class Replanner:
         if (release_m is None or problem.final_approach_s <= 0.0
                 or problem.final_approach_turn_rate_rps >= max_rate or not plan.terminal_miss_m > release_m):
             return plan
-        other = self._solve(dataclasses.replace(problem, final_approach_turn_rate_rps=max_rate))
+        plan, self.final_approach_released = self._solve_again(problem, plan, final_approach_turn_rate_rps=max_rate)
+        return plan
+
+    def _solve_recovered(self, problem, plan, release_m):
+        """A plan that still misses by more than release_m at the planning bound may be one the
+        bound itself makes: the authority_fraction of k it keeps for the feedback can leave a canopy
+        with a surplus no room to burn it (a loop at the bound is 2 pi V / (f k) of path; a 200-kg
+        canopy released near the target at low height, docs/results.md). It is solved again turning
+        at up to authority_fraction_recovery of k, final approach included, and that plan is flown
+        when it misses by at least the planner's reach_m less: the feedback's room is traded for a
+        target the canopy can still reach. Not after a jam (the bounds are what the brakes have)."""
+        self.authority_recovered = False
+        f = self.s.authority_fraction_recovery
+        if f is None or release_m is None or self.turn_bounds is not None or not plan.terminal_miss_m > release_m:
+            return plan
+        rate = f * self.scales.turn_gain_rps
+        if rate <= problem.max_turn_rate_rps:
+            return plan
+        plan, self.authority_recovered = self._solve_again(problem, plan, max_turn_rate_rps=rate,
+                                                           final_approach_turn_rate_rps=rate)
+        return plan
+
+    def _solve_again(self, problem, plan, **changes):
+        """(the plan to fly, whether it is the new one): the problem solved again with the changes;
+        the new plan is kept when it misses by at least the planner's reach_m (1 m) less. Both solves
+        count in the plan's effort."""
+        other = self._solve(dataclasses.replace(problem, **changes))
         better = other.terminal_miss_m < plan.terminal_miss_m - self.planner.settings.reach_m and _flyable(other)
         kept, spent = (other, plan) if better else (plan, other)
         kept.iterations += spent.iterations
         kept.solve_time_s += spent.solve_time_s
         kept.iteration_times_s = list(plan.iteration_times_s) + list(other.iteration_times_s)
-        self.final_approach_released = bool(better)
-        return kept
+        return kept, bool(better)
 
     def update(self, t, position, velocity, heading, wind, force=False, yaw_rate_rps=None):
         """Feed one navigation sample; returns a new Plan when one was made, else None. yaw_rate_rps:
@@ -390,6 +423,7 @@ class Replanner:
             self.last_error = f"problem rejected: {e}"
             return None
         plan = self._solve_released(problem, self._solve(problem), max_rate, d["final_approach_release_m"])
+        plan = self._solve_recovered(problem, plan, d["final_approach_release_m"])
         self.t_last = t
         self.history.append(PlanRecord(t, plan.iterations, plan.solve_time_s, plan.status, plan.terminal_miss_m))
         if _flyable(plan):
