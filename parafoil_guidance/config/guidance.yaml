@@ -13,7 +13,8 @@ parafoil_guidance:
     final_approach_turns: 2.0  # final approach: the last this-many 1 / k of a plan (the time to turn 1 rad at full deflection) fly at the lower turn-rate bound below, so plans line up into the wind
     final_approach_turn_fraction: 0.2  # turn-rate bound on the final approach, fraction of the identified turn gain
     final_approach_release_radii: 0.2  # a plan that the final approach's bound leaves missing the target by more than this many min turn radii (V / k) is solved again with the planning bound to the ground, and that plan is flown if it misses by at least 1 m less; NaN = always keep the bound
-    authority_fraction_recovery: 0.9  # a plan that still misses by more than final_approach_release_radii is solved again turning at up to this fraction of the identified turn gain, and flown if it misses by at least 1 m less; NaN = never
+    authority_fraction_recovery: 0.9  # a plan that still misses by more than recovery_radii is solved again turning at up to this fraction of the identified turn gain before its final approach, and flown if it misses by at least 1 m less; NaN = never
+    recovery_radii: 1.0  # ... the miss, in min turn radii (V / k), beyond which that is tried: a surplus the planning bound cannot loop away misses by about a turn radius, a gust's deficit by less
     final_approach_replan_cap: false  # replans made inside the final approach keep its turn-rate bound too (false: they steer with the full planning bound; the plans before it made the vehicle line up)
     sink_from_flight_mean: true  # the time to go from the flight's mean sink rate (density-normalized) plus the filtered sink's departure from it, decaying over the gust correlation time; false: the filtered sink alone
     filter_time_constants: 7.5  # low-pass time constant of the measured airspeed and sink rate, in turn time constants

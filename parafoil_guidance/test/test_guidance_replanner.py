@@ -202,16 +202,21 @@ def _surplus_near(recovery):
 
 def test_a_surplus_the_planning_bound_cannot_burn_is_planned_with_more_turn_authority():
     """The planning bound keeps half the turn gain for the feedback, and then no path of the air
-    path left ends on the target: that plan misses by far more than 0.2 turn radii. Solved again at
-    up to 0.9 k, the plan reaches it, turning beyond the planning bound and within 0.9 k."""
+    path left ends on the target: that plan misses by more than 2 turn radii. Solved again at up to
+    0.9 k before the final approach, the plan reaches it, turning beyond the planning bound and
+    within 0.9 k, and flies its final approach within that approach's bound."""
     bound, recovered = _surplus_near(None), _surplus_near(0.9)
     k, v = 0.152, 11.1
     d = recovered.derived()
     path = v * DescentModel(255.0, 1.0, 5.1).time_at_altitude_s(0.0)
     assert 2 * math.pi * v / d["max_turn_rate_rps"] > path > 2 * math.pi * v / d["recovery_turn_rate_rps"]
     assert d["recovery_turn_rate_rps"] == pytest.approx(0.9 * k, rel=1e-12)
-    assert bound.plan.terminal_miss_m > 3.0 * d["final_approach_release_m"]
+    assert d["recovery_m"] == pytest.approx(v / k, rel=1e-12)
+    assert bound.plan.terminal_miss_m > 2.0 * d["recovery_m"]
     assert not bound.authority_recovered and recovered.authority_recovered
     assert recovered.plan.terminal_miss_m < d["final_approach_release_m"]
-    rates = np.abs(np.asarray(recovered.plan.turn_rate))
+    p = recovered.plan
+    rates = np.abs(np.asarray(p.turn_rate))
     assert rates.max() > 1.05 * d["max_turn_rate_rps"] and rates.max() <= 0.9 * k * (1 + 1e-6)
+    final = np.asarray(p.t) >= p.t[-1] - d["final_approach_s"] + 1e-9          # (one turn rate per node)
+    assert final.any() and rates[final].max() <= d["final_approach_turn_rate_rps"] * (1 + 1e-6)

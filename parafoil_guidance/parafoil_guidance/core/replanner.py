@@ -55,10 +55,13 @@ class ReplanSettings:
                                                               "always keep the bound", none_as_nan=True, low=0.0,
                                                         high=100.0)
     authority_fraction_recovery: float | None = setting(0.9, "a plan that still misses by more than "
-                                                             "final_approach_release_radii is solved again turning "
-                                                             "at up to this fraction of the identified turn gain, "
-                                                             "and flown if it misses by at least 1 m less; NaN = "
-                                                             "never", none_as_nan=True, low=0.0, high=1.0)
+                                                             "recovery_radii is solved again turning at up to this "
+                                                             "fraction of the identified turn gain before its final "
+                                                             "approach, and flown if it misses by at least 1 m less; "
+                                                             "NaN = never", none_as_nan=True, low=0.0, high=1.0)
+    recovery_radii: float = setting(1.0, "... the miss, in min turn radii (V / k), beyond which that is tried: a "
+                                         "surplus the planning bound cannot loop away misses by about a turn "
+                                         "radius, a gust's deficit by less", 0.0, 100.0)
     final_approach_replan_cap: bool = setting(False, "replans made inside the final approach keep its turn-rate "
                                                      "bound too (false: they steer with the full planning bound; "
                                                      "the plans before it made the vehicle line up)")
@@ -189,6 +192,7 @@ class Replanner:
                 else self.s.final_approach_release_radii * air / k,
                 "recovery_turn_rate_rps": None if self.s.authority_fraction_recovery is None
                 else self.s.authority_fraction_recovery * k,
+                "recovery_m": self.s.recovery_radii * air / k,
                 "filter_tau_s": self.s.filter_time_constants * tau,
                 "margin_gust_reference_mps": None if self.s.margin_gust_reference is None
                 else self.s.margin_gust_reference * air,
@@ -322,23 +326,24 @@ class Replanner:
         plan, self.final_approach_released = self._solve_again(problem, plan, final_approach_turn_rate_rps=max_rate)
         return plan
 
-    def _solve_recovered(self, problem, plan, release_m):
+    def _solve_recovered(self, problem, plan, recovery_m):
         """A plan that still misses by more than release_m at the planning bound may be one the
         bound itself makes: the authority_fraction of k it keeps for the feedback can leave a canopy
         with a surplus no room to burn it (a loop at the bound is 2 pi V / (f k) of path; a 200-kg
-        canopy released near the target at low height, docs/results.md). It is solved again turning
-        at up to authority_fraction_recovery of k, final approach included, and that plan is flown
-        when it misses by at least the planner's reach_m less: the feedback's room is traded for a
-        target the canopy can still reach. Not after a jam (the bounds are what the brakes have)."""
+        canopy released near the target at low height, docs/results.md). Such a plan, missing by more
+        than recovery_m (about a turn radius: what a loop that does not fit leaves), is solved again
+        turning at up to authority_fraction_recovery of k before its final approach (whose bound
+        keeps the landing heading), and that plan is flown when it misses by at least the planner's
+        reach_m less: the feedback's room is traded for a target the canopy can still reach. Not
+        after a jam (the bounds are what the brakes have)."""
         self.authority_recovered = False
         f = self.s.authority_fraction_recovery
-        if f is None or release_m is None or self.turn_bounds is not None or not plan.terminal_miss_m > release_m:
+        if f is None or self.turn_bounds is not None or not plan.terminal_miss_m > recovery_m:
             return plan
         rate = f * self.scales.turn_gain_rps
         if rate <= problem.max_turn_rate_rps:
             return plan
-        plan, self.authority_recovered = self._solve_again(problem, plan, max_turn_rate_rps=rate,
-                                                           final_approach_turn_rate_rps=rate)
+        plan, self.authority_recovered = self._solve_again(problem, plan, max_turn_rate_rps=rate)
         return plan
 
     def _solve_again(self, problem, plan, **changes):
@@ -423,7 +428,7 @@ class Replanner:
             self.last_error = f"problem rejected: {e}"
             return None
         plan = self._solve_released(problem, self._solve(problem), max_rate, d["final_approach_release_m"])
-        plan = self._solve_recovered(problem, plan, d["final_approach_release_m"])
+        plan = self._solve_recovered(problem, plan, d["recovery_m"])
         self.t_last = t
         self.history.append(PlanRecord(t, plan.iterations, plan.solve_time_s, plan.status, plan.terminal_miss_m))
         if _flyable(plan):
