@@ -326,22 +326,19 @@ class Replanner:
         plan, self.final_approach_released = self._solve_again(problem, plan, final_approach_turn_rate_rps=max_rate)
         return plan
 
-    def _solve_recovered(self, problem, plan, recovery_m):
-        """A plan that still misses by more than release_m at the planning bound may be one the
-        bound itself makes: the authority_fraction of k it keeps for the feedback can leave a canopy
-        with a surplus no room to burn it (a loop at the bound is 2 pi V / (f k) of path; a 200-kg
-        canopy released near the target at low height, docs/results.md). Such a plan, missing by more
-        than recovery_m (about a turn radius: what a loop that does not fit leaves), is solved again
-        turning at up to authority_fraction_recovery of k before its final approach (whose bound
-        keeps the landing heading), and that plan is flown when it misses by at least the planner's
-        reach_m less: the feedback's room is traded for a target the canopy can still reach. Not
-        after a jam (the bounds are what the brakes have)."""
+    def _solve_recovered(self, problem, plan, rate, recovery_m):
+        """A plan that still misses at the planning bound may be one the bound itself makes: the
+        authority_fraction of k it keeps for the feedback can leave a canopy with a surplus no room
+        to burn it (a loop at the bound is 2 pi V / (f k) of path; a 200-kg canopy released near the
+        target at low height, docs/results.md). Such a plan, missing by more than recovery_m (about a
+        turn radius: what a loop that does not fit leaves), is solved again turning at up to rate
+        (derived(): authority_fraction_recovery of k) before its final approach (whose bound keeps
+        the landing heading), and that plan is flown when it misses by at least the planner's reach_m
+        less: the feedback's room is traded for a target the canopy can still reach. Not after a jam
+        (the bounds are what the brakes have)."""
         self.authority_recovered = False
-        f = self.s.authority_fraction_recovery
-        if f is None or self.turn_bounds is not None or not plan.terminal_miss_m > recovery_m:
-            return plan
-        rate = f * self.scales.turn_gain_rps
-        if rate <= problem.max_turn_rate_rps:
+        if rate is None or self.turn_bounds is not None or not plan.terminal_miss_m > recovery_m \
+                or rate <= problem.max_turn_rate_rps:
             return plan
         plan, self.authority_recovered = self._solve_again(problem, plan, max_turn_rate_rps=rate)
         return plan
@@ -428,7 +425,7 @@ class Replanner:
             self.last_error = f"problem rejected: {e}"
             return None
         plan = self._solve_released(problem, self._solve(problem), max_rate, d["final_approach_release_m"])
-        plan = self._solve_recovered(problem, plan, d["recovery_m"])
+        plan = self._solve_recovered(problem, plan, d["recovery_turn_rate_rps"], d["recovery_m"])
         self.t_last = t
         self.history.append(PlanRecord(t, plan.iterations, plan.solve_time_s, plan.status, plan.terminal_miss_m))
         if _flyable(plan):
