@@ -171,6 +171,27 @@ def test_vehicle_validation_errors():
             parse_vehicle(d)
 
 
+@pytest.mark.parametrize("name, k, mass_kg, keys, rel", [
+    # medium.yaml states every field below as the rule's value to 3 significant digits
+    ("medium", 5.48, 200.0, ("span_m", "chord_m", "area_m2", "max_brake_m", "inertia_kgm2", "apparent_mass_kg",
+                             "apparent_inertia_kgm2", "cg_to_canopy_m"), 0.005),
+    # heavy.yaml: the published span sets k; its published area and chord are not the rule's, and its
+    # apparent inertia is rounded to 2-3 digits
+    ("heavy", 14.3 / 1.35, 1555.0, ("span_m", "max_brake_m", "inertia_kgm2", "apparent_mass_kg",
+                                    "apparent_inertia_kgm2", "cg_to_canopy_m"), 0.02)])
+def test_geometric_scaling_of_the_snowflake_gives_the_bundled_files_it_made(name, k, mass_kg, keys, rel):
+    from parafoil_sim.core.vehicle import geometric_scaling, read_vehicle_file
+    scaled = geometric_scaling(read_vehicle_file("snowflake"), k, mass_kg, name)
+    bundled = read_vehicle_file(name)
+    for key in keys:
+        np.testing.assert_allclose(np.array(scaled[key], float), np.array(bundled[key], float), rtol=rel, atol=1e-9,
+                                   err_msg=key)
+    v = parse_vehicle(scaled)     # a valid vehicle: SPD inertia, positive sizes
+    assert v.mass_kg == mass_kg and v.published_trim_airspeed_mps is None
+    with pytest.raises(VehicleError, match="must be > 0"):
+        geometric_scaling(read_vehicle_file("snowflake"), 0.0, mass_kg, name)
+
+
 def test_turbulent_flight_depends_smoothly_on_the_commands():
     """A 1e-12 change of one brake command must stay a ~1e-12 m change of the flight, turbulence or
     not (the gust filters' noise covariance was once a difference of two ~1/4 terms equal to

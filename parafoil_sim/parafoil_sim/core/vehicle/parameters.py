@@ -107,6 +107,44 @@ def parse_vehicle(d, where="vehicle"):
     )
 
 
+LENGTH_KEYS = ("span_m", "chord_m", "thickness_m", "max_brake_m")
+
+
+def geometric_scaling(d: dict, k: float, mass_kg: float, name: str) -> dict:
+    """A vehicle file (as a dict) scaled by the length ratio k to another mass: the rule heavy.yaml and
+    medium.yaml state. Lengths x k, area x k^2, inertia x (mass ratio) k^2, apparent mass x k^3 and
+    apparent inertia x k^5 (they are air volumes and their moments); the aerodynamic coefficients,
+    the payload and the actuator are kept (set them after). A published trim airspeed no longer holds.
+    For families of vehicles nobody has flown here (benchmarks/unseen_vehicles.py)."""
+    import copy
+    if not (k > 0.0 and mass_kg > 0.0):
+        raise VehicleError(f"geometric_scaling: k and mass must be > 0 (got {k}, {mass_kg})")
+    out, m = copy.deepcopy(d), mass_kg / float(d["mass_kg"])
+    out["name"], out["mass_kg"] = name, float(mass_kg)
+    for key in LENGTH_KEYS:
+        if key in d:
+            out[key] = float(d[key]) * k
+    out["area_m2"] = float(d["area_m2"]) * k * k
+    out["inertia_kgm2"] = [[float(x) * m * k * k for x in row] for row in d["inertia_kgm2"]]
+    out["apparent_mass_kg"] = [float(x) * k ** 3 for x in d["apparent_mass_kg"]]
+    out["apparent_inertia_kgm2"] = [float(x) * k ** 5 for x in d["apparent_inertia_kgm2"]]
+    out["cg_to_canopy_m"] = [float(x) * k for x in d["cg_to_canopy_m"]]
+    out["published_trim_airspeed_mps"] = None
+    return out
+
+
+def read_vehicle_file(name_or_path) -> dict:
+    """The YAML of a bundled vehicle or a path, as a dict (not validated: parse_vehicle does that)."""
+    path = vehicle_path(name_or_path)
+    try:
+        with open(path) as f:
+            return yaml.safe_load(f)
+    except (OSError, UnicodeDecodeError) as e:
+        raise VehicleError(f"{path}: cannot read: {e}") from None
+    except yaml.YAMLError as e:
+        raise VehicleError(f"{path}: invalid YAML: {' '.join(str(e).split())}") from None
+
+
 def bundled_vehicles():
     """Names of the vehicle files shipped in vehicle/data/."""
     return sorted(f[:-5] for f in os.listdir(DATA_DIR) if f.endswith(".yaml"))
@@ -133,12 +171,4 @@ def resolve_vehicle(name_or_path):
 
 def load_vehicle(name_or_path="snowflake"):
     """Load a bundled vehicle by name (see bundled_vehicles()) or a YAML file of the same schema."""
-    path = vehicle_path(name_or_path)
-    try:
-        with open(path) as f:
-            d = yaml.safe_load(f)
-    except (OSError, UnicodeDecodeError) as e:
-        raise VehicleError(f"{path}: cannot read: {e}") from None
-    except yaml.YAMLError as e:
-        raise VehicleError(f"{path}: invalid YAML: {' '.join(str(e).split())}") from None
-    return parse_vehicle(d, where=os.path.basename(path))
+    return parse_vehicle(read_vehicle_file(name_or_path), where=os.path.basename(vehicle_path(name_or_path)))
