@@ -14,7 +14,7 @@ parafoil_guidance:
     final_approach_turn_fraction: 0.2  # turn-rate bound on the final approach, fraction of the identified turn gain
     final_approach_release_radii: 0.2  # a plan that the final approach's bound leaves missing the target by more than this many min turn radii (V / k) is solved again with the planning bound to the ground, and that plan is flown if it misses by at least 1 m less; NaN = always keep the bound
     authority_fraction_recovery: 0.9  # a plan that still misses by more than recovery_radii is solved again turning at up to this fraction of the identified turn gain before its final approach, and flown if it misses by at least 1 m less; NaN = never
-    recovery_radii: 1.0  # ... the miss, in min turn radii (V / k), beyond which that is tried: a surplus the planning bound cannot loop away misses by about a turn radius, a gust's deficit by less
+    recovery_radii: 0.5  # ... the miss, in min turn radii (V / k), beyond which that is tried: a surplus the planning bound cannot loop away misses by up to a turn radius; below half of one the Snowflake's gust deficits would trade its feedback room for little (docs/results.md)
     final_approach_replan_cap: false  # replans made inside the final approach keep its turn-rate bound too (false: they steer with the full planning bound; the plans before it made the vehicle line up)
     sink_from_flight_mean: true  # the time to go from the flight's mean sink rate (density-normalized) plus the filtered sink's departure from it, decaying over the gust correlation time; false: the filtered sink alone
     filter_time_constants: 7.5  # low-pass time constant of the measured airspeed and sink rate, in turn time constants

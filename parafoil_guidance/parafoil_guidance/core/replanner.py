@@ -59,9 +59,10 @@ class ReplanSettings:
                                                              "fraction of the identified turn gain before its final "
                                                              "approach, and flown if it misses by at least 1 m less; "
                                                              "NaN = never", none_as_nan=True, low=0.0, high=1.0)
-    recovery_radii: float = setting(1.0, "... the miss, in min turn radii (V / k), beyond which that is tried: a "
-                                         "surplus the planning bound cannot loop away misses by about a turn "
-                                         "radius, a gust's deficit by less", 0.0, 100.0)
+    recovery_radii: float = setting(0.5, "... the miss, in min turn radii (V / k), beyond which that is tried: a "
+                                         "surplus the planning bound cannot loop away misses by up to a turn "
+                                         "radius; below half of one the Snowflake's gust deficits would trade "
+                                         "its feedback room for little (docs/results.md)", 0.0, 100.0)
     final_approach_replan_cap: bool = setting(False, "replans made inside the final approach keep its turn-rate "
                                                      "bound too (false: they steer with the full planning bound; "
                                                      "the plans before it made the vehicle line up)")
