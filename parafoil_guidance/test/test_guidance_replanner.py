@@ -211,8 +211,8 @@ def test_a_surplus_the_planning_bound_cannot_burn_is_planned_with_more_turn_auth
     path = v * DescentModel(255.0, 1.0, 5.1).time_at_altitude_s(0.0)
     assert 2 * math.pi * v / d["max_turn_rate_rps"] > path > 2 * math.pi * v / d["recovery_turn_rate_rps"]
     assert d["recovery_turn_rate_rps"] == pytest.approx(0.9 * k, rel=1e-12)
-    assert d["recovery_m"] == pytest.approx(v / k, rel=1e-12)
-    assert bound.plan.terminal_miss_m > 2.0 * d["recovery_m"]
+    assert d["recovery_m"] == pytest.approx(recovered.s.recovery_radii * v / k, rel=1e-12)
+    assert bound.plan.terminal_miss_m > 2.0 * v / k > d["recovery_m"]
     assert not bound.authority_recovered and recovered.authority_recovered
     assert recovered.plan.terminal_miss_m < d["final_approach_release_m"]
     p = recovered.plan
