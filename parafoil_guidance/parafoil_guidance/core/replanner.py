@@ -347,7 +347,11 @@ class Replanner:
     def _solve_again(self, problem, plan, **changes):
         """(the plan to fly, whether it is the new one): the problem solved again with the changes;
         the new plan is kept when it misses by at least the planner's reach_m (1 m) less. Both solves
-        count in the plan's effort."""
+        count in the plan's effort. Not solved when the plan already ends within reach_m of the
+        reachable-set bound: no plan of these changes (turn rates only: the same air path and drift)
+        can end nearer than that bound, so none would be kept."""
+        if not plan.terminal_miss_m >= plan.reachable_miss_lower_bound_m + self.planner.settings.reach_m:
+            return plan, False
         other = self._solve(dataclasses.replace(problem, **changes))
         better = other.terminal_miss_m < plan.terminal_miss_m - self.planner.settings.reach_m and _flyable(other)
         kept, spent = (other, plan) if better else (plan, other)
