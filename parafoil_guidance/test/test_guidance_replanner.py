@@ -200,6 +200,29 @@ def _surplus_near(recovery):
     return r
 
 
+def test_a_target_out_of_reach_is_planned_once():
+    """Out of reach (calm air, 2 km away, 100 m up) the best plan flies straight at the target and
+    misses by the distance less the air path, the reachable-set bound. No plan of other turn
+    rates can end nearer, so neither the final-approach release nor the authority recovery is
+    solved, though the miss is far beyond both thresholds."""
+    k, v, sink, z = 0.152, 11.1, 5.1, 100.0
+    scales = VehicleScales(turn_gain_rps=k, turn_bias_rps=0.0, turn_time_constant_s=0.6, speed_mps=v,
+                           sink_rate_mps=sink, identified_at_s=-100.0)
+    r = Replanner(ReplanSettings(target_heading_rad=0.0, time_margin=0.0))
+    r.set_vehicle(scales)
+    calls = []
+    solve = r.planner.solve
+    r.planner.solve = lambda *a, **kw: calls.append(1) or solve(*a, **kw)
+    r.update(0.0, (-2000.0, 0.0, z), (v, 0.0, -sink), 0.0, WindProfile.calm())
+    p, d = r.plan, r.derived()
+    assert p is not None and p.status == "unreachable" and len(calls) == 1
+    air_path = v * float(DescentModel(z, 1.0, sink).time_at_altitude_s(0.0))
+    assert p.reachable_miss_lower_bound_m == pytest.approx(2000.0 - air_path, rel=0.02)
+    assert p.terminal_miss_m < p.reachable_miss_lower_bound_m + r.planner.settings.reach_m
+    assert p.terminal_miss_m > max(d["recovery_m"], d["final_approach_release_m"])
+    assert not (r.final_approach_released or r.authority_recovered)
+
+
 def test_a_surplus_the_planning_bound_cannot_burn_is_planned_with_more_turn_authority():
     """The planning bound keeps half the turn gain for the feedback, and then no path of the air
     path left ends on the target: that plan misses by more than 2 turn radii. Solved again at up to
