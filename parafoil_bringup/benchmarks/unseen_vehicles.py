@@ -67,8 +67,8 @@ def main(argv=None):
     ap.add_argument("--out", default=os.path.join("runs", "unseen_vehicles"), help="where the vehicle files go")
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
-    jobs = []
-    for name, v, camp in variants():
+    jobs, flown = [], variants()
+    for name, v, camp in flown:
         path = os.path.abspath(os.path.join(a.out, f"{name}.yaml"))
         with open(path, "w") as f:
             yaml.safe_dump(v, f)
@@ -79,7 +79,7 @@ def main(argv=None):
     out = {"runs": a.runs, "vehicles": {}}
     print("vehicle | identified k rad/s, tau s, V m/s | SCP median / p90 / max, heading median | EM median | EM / SCP "
           "| flagged runs")
-    for name, _, camp in variants():
+    for name, _, camp in flown:
         row = {"campaign": camp or "default"}
         for g in ("scp", "em"):
             rs = [r for r in res if r[0] == name and r[1] == g]

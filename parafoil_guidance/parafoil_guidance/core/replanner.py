@@ -331,8 +331,8 @@ class Replanner:
         """A plan that still misses at the planning bound may be one the bound itself makes: the
         authority_fraction of k it keeps for the feedback can leave a canopy with a surplus no room
         to burn it (a loop at the bound is 2 pi V / (f k) of path; a 200-kg canopy released near the
-        target at low height, docs/results.md). Such a plan, missing by more than recovery_m (about a
-        turn radius: what a loop that does not fit leaves), is solved again turning at up to rate
+        target at low height, docs/results.md). Such a plan, missing by more than recovery_m
+        (recovery_radii turn radii: a loop that does not fit leaves up to one), is solved again turning at up to rate
         (derived(): authority_fraction_recovery of k) before its final approach (whose bound keeps
         the landing heading), and that plan is flown when it misses by at least the planner's reach_m
         less: the feedback's room is traded for a target the canopy can still reach. Not after a jam

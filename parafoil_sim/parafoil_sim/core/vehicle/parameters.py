@@ -135,7 +135,10 @@ def geometric_scaling(d: dict, k: float, mass_kg: float, name: str) -> dict:
 
 def read_vehicle_file(name_or_path) -> dict:
     """The YAML of a bundled vehicle or a path, as a dict (not validated: parse_vehicle does that)."""
-    path = vehicle_path(name_or_path)
+    return _read_yaml(vehicle_path(name_or_path))
+
+
+def _read_yaml(path) -> dict:
     try:
         with open(path) as f:
             return yaml.safe_load(f)
@@ -171,4 +174,5 @@ def resolve_vehicle(name_or_path):
 
 def load_vehicle(name_or_path="snowflake"):
     """Load a bundled vehicle by name (see bundled_vehicles()) or a YAML file of the same schema."""
-    return parse_vehicle(read_vehicle_file(name_or_path), where=os.path.basename(vehicle_path(name_or_path)))
+    path = vehicle_path(name_or_path)
+    return parse_vehicle(_read_yaml(path), where=os.path.basename(path))
