@@ -68,14 +68,35 @@ def test_single_reference_flies_one_plan_to_the_ground():
 
 
 def test_perfect_wind_knowledge_plans_with_the_realized_wind():
-    """wind_knowledge perfect: the guidance's wind is the mean profile plus the gusts the flight
-    meets (recorded on a first flight of the seed), so the guidance's plans see the gusts: over 12
+    """wind_knowledge perfect: the plant flies the drop's turbulence frozen in altitude and the
+    guidance is given it (mean profile plus gusts), so the guidance's plans see the gusts: over 12
     seeds in light turbulence the median miss falls well below the forecast's (6 seeds were too
-    few: one realization moved the ratio from 0.4 to 1.0)."""
+    few: one realization moved the ratio from 0.4 to 1.0). The plant meets, at every control
+    step, the wind the guidance holds for an altitude it passed within its last wind update."""
     from parafoil_bringup.core.campaign import load_campaign, scenario
     forecast = [run(scenario(load_campaign(), s, "scp"))["miss_m"] for s in range(12)]
-    perfect = [run(scenario(load_campaign(overrides={"wind_knowledge": "perfect"}), s, "scp"))["miss_m"]
-               for s in range(12)]
+    from parafoil_bringup.core import closed_loop
+    given, gaps = [], []
+    real = closed_loop.perfect_wind
+
+    def spy(*args, **kw):
+        out = real(*args, **kw)
+        given.append(out[1])
+        return out
+
+    def observe(t, nav, guidance, sim):
+        # the plant's wind is updated at wind_rate_hz: it is the profile's at an altitude passed
+        # at most one update (and one control step's sink of a few m/s) ago
+        z = sim.truth()["position_m"][2] + np.linspace(0.0, 1.0, 2001)
+        gaps.append(np.min(np.abs(given[-1](z) - sim._wind_now[:2]).max(axis=1)))
+
+    closed_loop.perfect_wind = spy
+    try:
+        perfect = [run(scenario(load_campaign(overrides={"wind_knowledge": "perfect"}), s, "scp"),
+                       observer=observe)["miss_m"] for s in range(12)]
+    finally:
+        closed_loop.perfect_wind = real
+    assert len(given) == 12 and max(gaps) < 0.01, max(gaps)   # 0.5 mm of profile: ~2e-3 m/s
     assert np.median(perfect) < 0.7 * np.median(forecast), (perfect, forecast)
 
 

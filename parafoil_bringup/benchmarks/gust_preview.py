@@ -28,8 +28,33 @@ from multiprocessing import Pool
 
 import numpy as np
 from parafoil_bringup.core.campaign import load_campaign, scenario
-from parafoil_bringup.core.closed_loop import gust_recorder, preview_profile, run
+from parafoil_bringup.core.closed_loop import known_wind, run, truth_wind
 from parafoil_bringup.core.plots import campaign_plots
+from parafoil_common.core import WindProfile
+
+
+def preview_profile(scn, record):
+    """Known mean profile + the gust a flight met, as a wind profile over altitude. record:
+    (altitude, gust east, gust north) samples (gust_recorder). The Dryden filters are driven by
+    white noise indexed by time and their parameters depend on altitude and airspeed only, so the
+    gust met at an altitude is nearly the same from one flight of a seed to the next."""
+    z, ge, gn = (np.array(c) for c in zip(*record))
+    order = np.argsort(z)
+    z, ge, gn = z[order], ge[order], gn[order]
+    keep = np.concatenate([[True], np.diff(z) > 1e-3])
+    z, ge, gn = z[keep], ge[keep], gn[keep]
+    mean = known_wind(scn, truth_wind(scn))
+    w = np.array([mean(h) for h in z])
+    top = max(float(mean.altitude_m[-1]), float(z[-1]) + 1.0)
+    w_top = mean(top)
+    return WindProfile(np.append(z, top), np.append(w[:, 0] + ge, w_top[0]), np.append(w[:, 1] + gn, w_top[1]))
+
+
+def gust_recorder(record):
+    """Observer appending (truth altitude, gust east, gust north) at every control step."""
+    def observe(t, nav, guidance, sim):
+        record.append((float(sim.truth()["position_m"][2]), *map(float, sim.wind.gust_enu[:2])))
+    return observe
 
 
 def current_gust_run(scn):

@@ -67,3 +67,24 @@ def test_a_drops_random_streams_are_independent_and_reproducible():
         assert not np.array_equal(draws[k], c[k].normal(size=64))
     corr = np.corrcoef([draws[k] for k in RANDOM_STREAMS])
     assert np.all(np.abs(corr[np.triu_indices(len(RANDOM_STREAMS), 1)]) < 0.5)
+
+
+def test_turbulence_frozen_in_altitude_keeps_the_dryden_intensity():
+    """wind_knowledge perfect's plant wind (frozen_in_altitude): at every altitude, over drops, the
+    horizontal gust's mean square is MIL-F-8785C's sigma_u^2 + sigma_v^2 (= 2 sigma_u^2 at low
+    altitude) times 1 + 0.3^2 (the LF band plus the HF band at 0.3 sigma, independent), and above
+    the realization the profile is the steady one. 400 drops: the mean square's sampling error is
+    ~5 % (a sum of two squared normals), the tolerance 10 %."""
+    from parafoil_sim.core.environment.wind import TurbulenceSettings, frozen_in_altitude, power_law_profile
+    steady = power_law_profile(4.0, 1.0, top_m=1000.0)
+    heights = np.array([20.0, 80.0, 200.0, 300.0])
+    sq = []
+    for seed in range(400):
+        p = frozen_in_altitude(steady, TurbulenceSettings("light"), seed, 320.0, lambda h: (25.0, 30.0))
+        assert np.all(np.diff(p.altitude_m) > 0.0) and p.altitude_m[0] == 0.0
+        g = p(heights) - steady(heights)
+        sq.append((g ** 2).sum(axis=1))
+        assert np.array_equal(p(np.array([400.0, 900.0])), steady(np.array([400.0, 900.0])))
+    for h, ms in zip(heights, np.mean(sq, axis=0)):
+        su = dryden_scales(h, 15.0 * KT)[0]
+        assert ms == pytest.approx(2.0 * su * su * (1.0 + 0.3 ** 2), rel=0.10), h

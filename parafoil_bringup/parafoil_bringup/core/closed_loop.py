@@ -28,11 +28,11 @@ from parafoil_sim.core.scenario import (
     conditions_from_parameters,
     known_wind,
     landing_state,
+    perfect_wind,
     truth_wind,
 )
 
-__all__ = ["Scenario", "fly_with_perfect_wind", "gust_recorder", "known_wind", "preview_profile", "run",
-           "scenario_from_sim_yaml", "truth_wind"]
+__all__ = ["Scenario", "known_wind", "run", "scenario_from_sim_yaml", "truth_wind"]
 
 
 @dataclass
@@ -46,7 +46,7 @@ class Scenario(FlightConditions):
     max_time_s: float = 1500.0
     # what the guidance knows of the wind: "forecast" (the known profile; today's behaviour) or
     # "perfect" (the realized wind, gusts included, as a function of altitude: the paper's
-    # "known wind distribution"; see fly_with_perfect_wind)
+    # "known wind distribution"; the drop's turbulence frozen in altitude, parafoil_sim's perfect_wind)
     wind_knowledge: str = "forecast"
     single_reference: bool = False    # SCP: one plan at release, tracked to the ground (the paper's Fig. 'landing')
     replan: dict = field(default_factory=dict)            # ReplanSettings overrides
@@ -64,42 +64,6 @@ def scenario_from_sim_yaml(path, **overrides):
     return Scenario(**kw)
 
 
-def preview_profile(scn, record):
-    """Known mean profile + the gust a flight met, as a wind profile over altitude. record:
-    (altitude, gust east, gust north) samples (gust_recorder). The Dryden filters are driven by
-    white noise indexed by time and their parameters depend on altitude and airspeed only, so the
-    gust met at an altitude is nearly the same from one flight of a seed to the next."""
-    z, ge, gn = (np.array(c) for c in zip(*record))
-    order = np.argsort(z)
-    z, ge, gn = z[order], ge[order], gn[order]
-    keep = np.concatenate([[True], np.diff(z) > 1e-3])
-    z, ge, gn = z[keep], ge[keep], gn[keep]
-    mean = known_wind(scn, truth_wind(scn))
-    w = np.array([mean(h) for h in z])
-    top = max(float(mean.altitude_m[-1]), float(z[-1]) + 1.0)
-    w_top = mean(top)
-    return WindProfile(np.append(z, top), np.append(w[:, 0] + ge, w_top[0]), np.append(w[:, 1] + gn, w_top[1]))
-
-
-def gust_recorder(record):
-    """Observer appending (truth altitude, gust east, gust north) at every control step."""
-    def observe(t, nav, guidance, sim):
-        record.append((float(sim.truth()["position_m"][2]), *map(float, sim.wind.gust_enu[:2])))
-    return observe
-
-
-def fly_with_perfect_wind(scn: Scenario, observer=None, controller=None) -> dict:
-    """wind_knowledge "perfect": a first flight records the gusts met against altitude; the
-    scenario is then flown again with the guidance knowing that realized wind (mean + gust) as
-    its wind profile, the in-flight gust estimate off (its job is what the preview does)."""
-    record = []
-    first = run(dataclasses.replace(scn, wind_knowledge="forecast"), observer=gust_recorder(record))
-    again = dataclasses.replace(scn, wind_knowledge="forecast", replan={**scn.replan, "estimate_gust": False})
-    res = run(again, observer=observer, guidance_wind=preview_profile(scn, record), controller=controller)
-    res["wall_time_s"] += first["wall_time_s"]
-    return res
-
-
 def _share_navigation_filter(guidance, ctrl):
     """The guidance's and the controller's navigation filters (one per node in ROS, fed the same
     samples) are one filter here: SharedNavFilter, the same flight to the bit at half the cost."""
@@ -114,8 +78,6 @@ def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None,
     the landing heading stays the one of the scenario's known wind. controller: a fresh
     TrackingController to fly with (studies read its identified vehicle and turn map after the
     flight); None = one with the scenario's gains."""
-    if scn.wind_knowledge == "perfect" and guidance_wind is None:
-        return fly_with_perfect_wind(scn, observer, controller)
     if scn.wind_knowledge not in ("forecast", "perfect"):
         raise ValueError(f"wind_knowledge must be forecast|perfect (got {scn.wind_knowledge!r})")
     if scn.single_reference and scn.guidance == "scp":
@@ -125,9 +87,16 @@ def run(scn: Scenario, observer=None, guidance_wind: WindProfile | None = None,
     wall0 = time.perf_counter()
     truth = truth_wind(scn)
     wind = known_wind(scn, truth)
-    sim = build_sim(scn, truth)
     # identifies the vehicle first
     ctrl = controller if controller is not None else TrackingController(ControllerGains(**scn.gains))
+    plant_scn, plant_wind = scn, truth
+    if scn.wind_knowledge == "perfect" and guidance_wind is None:
+        # the plant flies the drop's turbulence frozen in altitude and the guidance is given it; the
+        # in-flight gust estimate is off (its job is what the knowledge does)
+        plant_wind, guidance_wind = perfect_wind(scn, truth, wind, ctrl.g.ds_trim)
+        plant_scn = dataclasses.replace(scn, turbulence="none")
+        scn = dataclasses.replace(scn, replan={**scn.replan, "estimate_gust": False})
+    sim = build_sim(plant_scn, plant_wind)
     guidance = make_guidance(scn.guidance, replan=scn.replan, wind_estimator=scn.wind_estimator, em=scn.em)
     _share_navigation_filter(guidance, ctrl)
     psi_f = guidance.landing_heading(wind)

@@ -13,7 +13,7 @@ from parafoil_common.core import WindProfile
 from parafoil_common.core.settings import described_fields, setting
 
 from .environment import atmosphere
-from .environment.wind import TurbulenceSettings, power_law_profile
+from .environment.wind import TurbulenceSettings, frozen_in_altitude, power_law_profile
 from .faults import Faults
 from .simulator import InitialState, NavNoise, SimConfig, Simulator, random_streams
 from .vehicle import load_vehicle
@@ -171,12 +171,40 @@ def landing_cone(vehicle: str, z_m: float, wind: WindProfile, ds_trim: float, ma
     """The landing cone of a release at z_m above the target in the mean wind, from the plant's
     straight glide at ds_trim in still air (steady_flight): the speeds scale with sqrt(wing loading /
     density) (the glide ratio stays), the drift is the wind integrated over the descent's time."""
-    speed, sink, rho_ref = _trim_glide(vehicle, float(ds_trim))
+    speed, sink, _ = _trim_glide(vehicle, float(ds_trim))
+    descent = nominal_descent(vehicle, ds_trim, mass_factor)
     z = np.arange(0.5 * dz_m, z_m, dz_m)
     dz = np.full(z.shape, dz_m)
     if z.size:
         dz[-1] = z_m - (z[-1] - 0.5 * dz_m)
-    rho = np.array([atmosphere.density_kgpm3(float(h)) for h in z])
-    dt = dz / (sink * np.sqrt(mass_factor * rho_ref / rho))
+    dt = dz / np.array([descent(float(h))[0] for h in z])
     drift = (wind(z) * dt[:, None]).sum(axis=0)
     return LandingCone((float(drift[0]), float(drift[1])), float(speed / sink * z_m), float(dt.sum()))
+
+
+def nominal_descent(vehicle: str, ds_trim: float, mass_factor: float = 1.0):
+    """descent(h_m) -> (sink_mps, airspeed_mps) of the straight glide at the symmetric brake ds_trim
+    (steady_flight in still air), at altitude h: the speeds scale with sqrt(wing loading / density)."""
+    speed, sink, rho_ref = _trim_glide(vehicle, float(ds_trim))
+    airspeed = math.hypot(speed, sink)
+
+    def descent(h_m):
+        f = math.sqrt(mass_factor * rho_ref / atmosphere.density_kgpm3(h_m))
+        return sink * f, airspeed * f
+    return descent
+
+
+def perfect_wind(scn: FlightConditions, truth: WindProfile, known: WindProfile, ds_trim: float,
+                 above_release_m: float = 50.0):
+    """wind_knowledge "perfect" (the paper's "known wind distribution"): (the plant's wind, the
+    guidance's wind). The drop's turbulence, from its own stream, frozen as a function of altitude
+    along the nominal descent at ds_trim (frozen_in_altitude); the plant flies it with its own
+    time-indexed gusts off, and the guidance is given its known mean profile plus the same gusts,
+    so what it knows is what the plant meets at every altitude (mean known: the truth's)."""
+    rng = random_streams(scn.seed)["turbulence"]
+    plant = frozen_in_altitude(truth, TurbulenceSettings(level=scn.turbulence), rng, scn.z_m + above_release_m,
+                               nominal_descent(scn.vehicle, ds_trim, scn.mass_factor))
+    z = plant.altitude_m
+    gust = plant(z) - truth(z)
+    mean = known(z)
+    return plant, WindProfile(z, mean[:, 0] + gust[:, 0], mean[:, 1] + gust[:, 1])

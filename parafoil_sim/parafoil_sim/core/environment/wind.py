@@ -166,3 +166,32 @@ def power_law_profile(speed_ref_mps, from_direction_rad, ref_altitude_m=10.0, ex
     spd = speed_ref_mps * (np.maximum(alt, 1.0) / ref_altitude_m) ** exponent
     to_dir = from_direction_rad + math.pi + veer_rad_per_km * alt / 1000.0
     return WindProfile(alt, spd * np.cos(to_dir), spd * np.sin(to_dir))
+
+
+def frozen_in_altitude(steady, turbulence: TurbulenceSettings, rng, z_top_m, descent, dt_s=0.05):
+    """One turbulence realization frozen as a function of altitude: the steady profile plus the
+    horizontal gusts a WindField meets descending from z_top_m to the ground along a nominal
+    descent, as one WindProfile (east, north over altitude).
+
+    Why: the paper's "known wind distribution" is a wind that depends on altitude alone. A
+    WindField's gusts depend on time, so a guidance cannot be given the gusts a flight will meet
+    without flying it first; flown through this profile, the plant meets exactly the wind the
+    guidance is given. The gusts are the same Dryden filters stepped in time at the nominal
+    descent's sink and airspeed, so their intensity and, at the nominal sink, their spectrum are
+    the time-indexed field's (a canopy sinking faster meets them faster). The vertical gust is not
+    in it (a wind profile is horizontal). descent(h_m) -> (sink_mps, airspeed_mps). rng: the
+    drop's turbulence stream (an int seeds a new one)."""
+    field = WindField(steady, turbulence, seed=rng)
+    z = [float(z_top_m)]
+    wind = [field.step(dt_s, z[0], descent(z[0])[1])[:2]]
+    while z[-1] > 0.0:
+        sink, speed = descent(z[-1])
+        z.append(max(z[-1] - sink * dt_s, 0.0))
+        wind.append(field.step(dt_s, z[-1], speed)[:2])
+    z, wind = np.array(z[::-1]), np.array(wind[::-1])
+    keep = np.concatenate([[True], np.diff(z) > 1e-9])     # the ground sample once
+    z, wind = z[keep], wind[keep]
+    above = steady.altitude_m > z[-1]                     # the steady profile above the realization
+    return WindProfile(np.concatenate([z, steady.altitude_m[above]]),
+                       np.concatenate([wind[:, 0], steady.east_mps[above]]),
+                       np.concatenate([wind[:, 1], steady.north_mps[above]]))
