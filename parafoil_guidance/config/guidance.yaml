@@ -35,6 +35,7 @@ parafoil_guidance:
     keep_out_margin_radii: 0.2  # plans keep this far outside every keep-out zone, in min turn radii: the room for the tracking error of the flown path
     estimate_wind_bias: false  # plan with the in-flight estimate of the forecast error (the estimator's slow average), held constant over altitude
     shear_glide: true  # plan the final approach's glide in the known wind's gradient (a headwind that weakens towards the ground steepens it); false = the paper's sink
+    wind_lag_lengths: 0.5  # the known wind is flown lagged over this many lengths V^2 / (2 g) of descent (V the identified airspeed): the drag time constant T = V / (2 g sin gamma) of a point mass is what a canopy's ground velocity takes to follow a change of wind, and the 6-DOF plant loses 0.4-0.55 T of ground per unit of wind step (tests/test_wind_lag.py); 0 = the paper's instant response
     # ScpSettings
     scp_max_iterations: 35  # SCP iteration cap (the paper: < 35)
     scp_time_budget_s: 1.0  # SCP wall-time budget (s): the best feasible iterate is returned

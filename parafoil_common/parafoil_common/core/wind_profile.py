@@ -47,6 +47,33 @@ class WindProfile:
         n = np.interp(z, self.altitude_m, self.north_mps)
         return np.stack([e, n], axis=-1)
 
+    def lagged_in_descent(self, length_m: float, from_m: float) -> "WindProfile":
+        """The wind a canopy descending through this profile flies in when its ground velocity
+        follows the air's with a first-order lag of length_m of descent (its drag time constant
+        times its sink rate): y' = (w - y) / length_m along the descent from from_m, where y starts
+        at w (the lag's memory beyond ~10 lengths is nil, so it starts there). Exact for the
+        piecewise-linear table (each segment's step in closed form), tabulated at the table's
+        breakpoints and every length_m / 4. Above from_m + 10 length_m the table is kept."""
+        lam = float(length_m)
+        if not (lam > 0.0 and np.isfinite(lam) and np.isfinite(from_m)):
+            return self
+        top = float(from_m) + 10.0 * lam
+        alt = self.altitude_m
+        # the table's own breakpoints and a grid of lam / 4 (the lagged wind bends between them)
+        grid = np.linspace(0.0, top, int(np.ceil(4.0 * top / lam)) + 1)
+        z = np.union1d(alt[(alt > 0.0) & (alt < top)], grid)[::-1]     # descending
+        w = self(z)
+        y = np.empty_like(w)
+        y[0] = w[0]
+        d = -np.diff(z)
+        e = np.exp(-d / lam)
+        g = lam / d * (1.0 - e)
+        for i in range(1, z.size):   # segment [z[i-1] -> z[i]], w linear on it
+            y[i] = w[i] + (y[i - 1] - w[i - 1]) * e[i - 1] - (w[i] - w[i - 1]) * g[i - 1]
+        keep = alt > top
+        return WindProfile(np.concatenate([z[::-1], alt[keep]]), np.concatenate([y[::-1, 0], self.east_mps[keep]]),
+                           np.concatenate([y[::-1, 1], self.north_mps[keep]]))
+
     def to_dict(self):
         return {"altitude_m": self.altitude_m.tolist(), "east_mps": self.east_mps.tolist(),
                 "north_mps": self.north_mps.tolist()}

@@ -12,7 +12,7 @@ from parafoil_common.core.timebase import TIME_TOLERANCE_S
 from parafoil_common.core.vehicle_scales import VehicleScales
 
 from .atmosphere import speed_scale
-from .model import DescentModel, shear_denominator
+from .model import G_MPS2, DescentModel, shear_denominator
 from .problem import DEFAULT_NODES, NODES_RANGE, GuidanceProblem, KeepOutZone, ProblemError, Weights
 from .range_forecast import RangeForecastSpread
 from .scp import Plan, ScpGuidance, ScpSettings
@@ -106,6 +106,12 @@ class ReplanSettings:
                                               "estimator's slow average), held constant over altitude")
     shear_glide: bool = setting(True, "plan the final approach's glide in the known wind's gradient (a headwind "
                                       "that weakens towards the ground steepens it); false = the paper's sink")
+    wind_lag_lengths: float = setting(0.5, "the known wind is flown lagged over this many lengths V^2 / (2 g) of "
+                                           "descent (V the identified airspeed): the drag time constant "
+                                           "T = V / (2 g sin gamma) of a point mass is what a canopy's ground "
+                                           "velocity takes to follow a change of wind, and the 6-DOF plant loses "
+                                           "0.4-0.55 T of ground per unit of wind step (tests/test_wind_lag.py); "
+                                           "0 = the paper's instant response", 0.0, 10.0)
 
 
 @dataclass(frozen=True)
@@ -146,6 +152,7 @@ class Replanner:
         self.reach_margin = 0.0            # the airspeed fraction the newest problem was planned without
         self.final_approach_released = False   # the newest plan flies its final approach at the planning bound
         self.authority_recovered = False       # the newest plan turns beyond the planning bound (_solve_recovered)
+        self._lagged = (None, None)            # (known profile, that profile lagged by wind_lag_m)
 
     def set_vehicle(self, scales: VehicleScales):
         """The vehicle the control identified: every vehicle-relative setting is derived from it and
@@ -157,6 +164,22 @@ class Replanner:
         self.t_filter, self.airspeed, self.sink = None, None, None
         self._restart_sink_mean()
         self.range_spread.reset()
+
+    @property
+    def wind_lag_m(self) -> float:
+        """The wind lag's length of descent (m): wind_lag_lengths speed-response lengths V^2 / (2 g), V the
+        identified airspeed (the drag time constant V / (2 g sin gamma) times the sink V sin gamma)."""
+        return self.s.wind_lag_lengths * self.scales.speed_mps ** 2 / (2.0 * G_MPS2)
+
+    def flown_wind(self, wind):
+        """The known profile as the canopy flies it: lagged over wind_lag_m of descent (one profile per
+        known profile: computed once from far above, it holds for the whole descent). Before the
+        vehicle is identified, the profile itself."""
+        if self.scales is None or not self.wind_lag_m > 0.0:
+            return wind
+        if self._lagged[0] is not wind:
+            self._lagged = (wind, wind.lagged_in_descent(self.wind_lag_m, float(wind.altitude_m[-1])))
+        return self._lagged[1]
 
     @property
     def max_turn_rate_rps(self):
@@ -200,7 +223,8 @@ class Replanner:
                 "margin_gust_floor_mps": self.s.margin_gust_floor * air,
                 "time_margin_floor_s": self.s.time_margin_floor_turns / k,
                 "keep_out_margin_m": self.s.keep_out_margin_radii * air / k,
-                "heading_weight": self.s.miss_weight * self.s.heading_weight_radii * air / k}
+                "heading_weight": self.s.miss_weight * self.s.heading_weight_radii * air / k,
+                "wind_lag_m": self.wind_lag_m}
 
     def describe_derived(self) -> str:
         return ", ".join(f"{n} {v:.4g}" if v is not None else f"{n} none" for n, v in self.derived().items())
@@ -368,6 +392,7 @@ class Replanner:
             self.last_error = "non-finite navigation sample ignored"
             return None
         x, y, z = (float(v) for v in position)
+        known, wind = wind, self.flown_wind(wind)   # the airspeed, the gust estimate and the plans: the flown wind
         w = wind(z)
         va = (velocity[0] - w[0], velocity[1] - w[1])      # horizontal air velocity (known wind)
         air = math.hypot(*va)
@@ -413,7 +438,7 @@ class Replanner:
         try:
             problem = GuidanceProblem(
                 x_m=x, y_m=y, z_m=z, heading_rad=float(heading), target_x_m=self.s.target_x_m,
-                target_y_m=self.s.target_y_m, target_heading_rad=self.landing_heading(wind),
+                target_y_m=self.s.target_y_m, target_heading_rad=self.landing_heading(known),
                 airspeed_mps=self.airspeed * (1.0 - self.reach_margin), sink_rate_mps=self._planning_sink(z, d, t_go),
                 max_turn_rate_rps=max_rate,
                 min_turn_rate_rps=None if self.turn_bounds is None else self.turn_bounds[0],
