@@ -102,7 +102,8 @@ def unpredictable_displacement(seeds=1000, last_s=8.0, start_m=100.0, sink_mps=3
 
 def _row(res):
     """What the tables and plots need of a run (no trajectory: keeps the pool's results small)."""
-    return {k: res[k] for k in ("miss_m", "heading_error_deg", "flags", "touchdown_x_m", "touchdown_y_m")}
+    return {k: res[k] for k in ("miss_m", "heading_error_deg", "flags", "touchdown_x_m", "touchdown_y_m",
+                                "vehicle_scales")}
 
 
 def one(args):
@@ -154,11 +155,17 @@ def main(argv=None):
     campaign_plots({"flown": by_run["flown"], "current gust known": by_run["current_gust_known"],
                     "gust preview": by_run["preview1"]}, a.out, trajectories=False)
     print(f"plot: {os.path.join(a.out, 'dispersion_cdf.png')}")
+    # the innovation at the flown vehicle's identified airspeed and sink (VehicleScales.as_list order)
+    scales = np.array([r[1]["vehicle_scales"] for r in res if r[1]["vehicle_scales"]])
+    air, sink = (float(np.median(scales[:, 3])), float(np.median(scales[:, 4]))) if scales.size else (7.3, 3.1)
     for last_s in (4.0, 8.0, 12.0):
-        along, across, med = unpredictable_displacement(last_s=last_s)
-        out[f"innovation_last_{int(last_s)}s"] = {"along_std_m": along, "across_std_m": across, "median_m": med}
-        print(f"gust innovation over the last {last_s:.0f} s (1000 draws, the plant's Dryden field): "
-              f"std along {along:.1f} m, across {across:.1f} m, median |displacement| {med:.1f} m")
+        along, across, med = unpredictable_displacement(last_s=last_s, start_m=max(100.0, sink * last_s + 20.0),
+                                                        sink_mps=sink, airspeed_mps=air)
+        out[f"innovation_last_{int(last_s)}s"] = {"along_std_m": along, "across_std_m": across, "median_m": med,
+                                                  "airspeed_mps": air, "sink_mps": sink}
+        print(f"gust innovation over the last {last_s:.0f} s at {air:.1f} m/s airspeed, {sink:.1f} m/s sink (1000 "
+              f"draws, the plant's Dryden field): std along {along:.1f} m, across {across:.1f} m, median "
+              f"|displacement| {med:.1f} m")
     print(json.dumps(out))
 
 
