@@ -109,3 +109,37 @@ def test_an_unknown_crosswind_leaves_the_closed_form_standing_cross_track_error(
             x, y = x + vel[0] * dt, y + vel[1] * dt
         k_heading = 0.32 / 0.9
         assert y == pytest.approx(4.0 * zeta ** 2 * math.asin(0.5 / 17.0) * 17.0 / k_heading, rel=0.02)
+
+
+def test_the_feedforward_lead_puts_a_lagged_turn_on_the_reference_heading():
+    """Independent expectation: a first-order turn lag tau fed a turn-rate step dr ends dr tau of
+    heading behind the command (the lag's delay on the ramp that follows); fed the same step tau
+    early it ends on it. Feedforward alone (no heading or cross-track feedback), a kinematic canopy
+    whose lag is the identified one, a plan that starts turning at 0.04 rad/s after 30 s. The lag
+    is stepped by explicit Euler, whose delay is tau - dt exactly (sum of dr dt (1 - dt / tau)^n)."""
+    import math
+
+    import numpy as np
+    from parafoil_common.core import NavState, ReferenceTrajectory
+    tau, dr = 0.9, 0.04
+    v = VehicleScales(turn_gain_rps=0.12, turn_bias_rps=0.0, turn_time_constant_s=tau, speed_mps=17.0,
+                      sink_rate_mps=7.6)
+    t = np.linspace(0.0, 60.0, 61)
+    rate_ref = np.where(t[:-1] >= 30.0, dr, 0.0)
+    heading = np.concatenate([[0.0], np.cumsum(rate_ref * np.diff(t))])
+    ref = ReferenceTrajectory(t=t, x=17.0 * t, y=0 * t, z=2000.0 - 7.6 * t, heading=heading, turn_rate=rate_ref,
+                              airspeed=17.0 + 0 * t)
+    dt = 0.01
+    for lead, behind in ((0.0, dr * (tau - dt)), (1.0, -dr * dt)):
+        c = TrackingController(ControllerGains(heading_gain_tau=0.0, feedforward_lead_lags=lead), v)
+        assert c.d.k_heading == 0.0 and c.d.k_cross == 0.0 and c.d.feedforward_lead_s == pytest.approx(lead * tau)
+        x = y = psi = rate = 0.0
+        steps = 5000                          # to t = 50 s: 20 s (22 lags) after the step
+        for k in range(steps):
+            vel = np.array([17.0 * math.cos(psi), 17.0 * math.sin(psi), -7.6])
+            cmd = c.follow(NavState(k * dt, np.array([x, y, 1900.0]), vel, psi, rate), ref)
+            rate += (cmd.turn_rate_cmd_rps - rate) * dt / tau
+            psi += rate * dt
+            x, y = x + vel[0] * dt, y + vel[1] * dt
+        psi_ref = dr * (steps * dt - 30.0)
+        assert psi_ref - psi == pytest.approx(behind, abs=1e-3 * dr * tau), lead

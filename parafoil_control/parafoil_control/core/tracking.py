@@ -50,6 +50,11 @@ class ControllerGains:
     along_integral_turns: float = setting(5.0, "along-track integral time in 1 / k (the time to turn 1 rad at "
                                                "full deflection): k_along_i = k_along k / this", 0.1, 1000.0,
                                           in_flight=True)
+    feedforward_lead_lags: float = setting(1.0, "the reference's turn rate is fed forward this many turn lags "
+                                                "early: a first-order turn lag tau ends a step of turn rate dr "
+                                                "dr tau of heading behind, a command tau early ends it on the "
+                                                "reference's heading; 0 = the rate at the reference's own time",
+                                           0.0, 10.0, in_flight=True)
     ds_trim: float = setting(0.2, "nominal symmetric brake: authority both ways", 0.0, 1.0, in_flight=True)
     ds_max: float = setting(0.6, "max symmetric brake while tracking", 0.0, 1.0, in_flight=True)
     flare_time_constants: float = setting(3.3, "flare: full symmetric brake for the last this-many turn lags of "
@@ -64,7 +69,8 @@ class ControllerGains:
             k_heading=k_heading, k_cross=k_heading ** 2 / (4.0 * self.cross_track_damping ** 2 * v.speed_mps),
             cross_sat_m=self.cross_sat_radii * v.turn_radius_m, max_turn_rate_rps=self.feedback_authority *
             v.turn_gain_rps, k_along=k_along, k_along_i=k_along * v.turn_gain_rps / self.along_integral_turns,
-            flare_altitude_m=self.flare_time_constants * v.turn_time_constant_s * v.sink_rate_mps)
+            flare_altitude_m=self.flare_time_constants * v.turn_time_constant_s * v.sink_rate_mps,
+            feedforward_lead_s=self.feedforward_lead_lags * v.turn_time_constant_s)
 
 
 @dataclass(frozen=True)
@@ -78,11 +84,13 @@ class DerivedGains:
     k_along: float              # symmetric brake per m of along-track error (1/m)
     k_along_i: float            # along-track integral gain (1/m/s)
     flare_altitude_m: float     # full symmetric brake below this height (m)
+    feedforward_lead_s: float = 0.0   # the turn-rate feedforward is the reference's this much later (s)
 
     def describe(self) -> str:
         return (f"k_heading {self.k_heading:.3f} 1/s, k_cross {self.k_cross:.5f} rad/s/m, cross clip "
                 f"{self.cross_sat_m:.1f} m, feedback limit {self.max_turn_rate_rps:.3f} rad/s, k_along "
-                f"{self.k_along:.4f} 1/m, k_along_i {self.k_along_i:.5f} 1/m/s, flare {self.flare_altitude_m:.1f} m")
+                f"{self.k_along:.4f} 1/m, k_along_i {self.k_along_i:.5f} 1/m/s, flare {self.flare_altitude_m:.1f} m, "
+                f"feedforward lead {self.feedforward_lead_s:.2f} s")
 
 
 @dataclass
@@ -306,9 +314,19 @@ class TrackingController:
             return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, output.heading_rad,
                                       mode=output.phase)
         if output is not None:
-            return self.track(nav.t, x, y, z, nav.heading_rad, nav.yaw_rate_rps, output.sample(nav.t))
+            return self.track(nav.t, x, y, z, nav.heading_rad, nav.yaw_rate_rps, self._led_sample(output, nav.t))
         bearing = math.atan2(target_xy[1] - y, target_xy[0] - x) if finite(x, y) else nav.heading_rad
         return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, bearing, mode="homing")
+
+    def _led_sample(self, output, t):
+        """The reference at t, its turn-rate feedforward taken feedforward_lead_s later (the
+        turn lag's delay made up; ControllerGains.feedforward_lead_lags)."""
+        ref = output.sample(t)
+        # (DerivedGains.feedforward_lead_s, without deriving every gain twice per sample)
+        lead = self.g.feedforward_lead_lags * self.scales.turn_time_constant_s if finite(t) else 0.0
+        if lead <= 0.0 or ref is None:
+            return ref
+        return ref._replace(turn_rate_rps=output.sample(t + lead).turn_rate_rps)
 
     @staticmethod
     def _air_offset(x, y, z, sink_mps, wind, target_xy):
