@@ -4,7 +4,7 @@ parafoil_control:
   ros__parameters:
     # ControllerGains
     heading_gain_tau: 0.32  # heading gain x turn lag: k_heading = this / tau; 0.32 damps the heading loop (a first-order turn lag) at ~0.9 [settable in flight]
-    cross_track_damping: 0.7  # damping ratio of the cross-track loop: k_cross = k_heading^2 / (4 zeta^2 V); a wind the plan did not know holds the vehicle 4 zeta^2 V / k_heading off the path per rad of crab [settable in flight]
+    cross_track_damping: 0.55  # damping ratio of the cross-track loop: k_cross = k_heading^2 / (4 zeta^2 V); a wind the plan did not know holds the vehicle 4 zeta^2 V / k_heading off the path per rad of crab [settable in flight]
     cross_sat_radii: 1.7  # cross-track error clip, in min turn radii: larger errors are the replanner's job [settable in flight]
     feedback_authority: 0.95  # feedback turn-rate limit, fraction of the identified turn gain; the guidance plans with less [settable in flight]
     along_gain_radii: 0.3  # symmetric brake per min turn radius of along-track error, ahead -> brake: k_along = this / R [settable in flight]

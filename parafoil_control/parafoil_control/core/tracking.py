@@ -37,7 +37,7 @@ class ControllerGains:
     heading_gain_tau: float = setting(0.32, "heading gain x turn lag: k_heading = this / tau; 0.32 damps the "
                                            "heading loop (a first-order turn lag) at ~0.9", 0.0, 5.0,
                                       in_flight=True)
-    cross_track_damping: float = setting(0.7, "damping ratio of the cross-track loop: k_cross = k_heading^2 / "
+    cross_track_damping: float = setting(0.55, "damping ratio of the cross-track loop: k_cross = k_heading^2 / "
                                              "(4 zeta^2 V); a wind the plan did not know holds the vehicle "
                                              "4 zeta^2 V / k_heading off the path per rad of crab", 0.1, 10.0,
                                          in_flight=True)
