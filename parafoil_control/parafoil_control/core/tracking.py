@@ -84,7 +84,7 @@ class DerivedGains:
     k_along: float              # symmetric brake per m of along-track error (1/m)
     k_along_i: float            # along-track integral gain (1/m/s)
     flare_altitude_m: float     # full symmetric brake below this height (m)
-    feedforward_lead_s: float = 0.0   # the turn-rate feedforward is the reference's this much later (s)
+    feedforward_lead_s: float   # the turn-rate feedforward is the reference's this much later (s)
 
     def describe(self) -> str:
         return (f"k_heading {self.k_heading:.3f} 1/s, k_cross {self.k_cross:.5f} rad/s/m, cross clip "
@@ -314,19 +314,20 @@ class TrackingController:
             return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, output.heading_rad,
                                       mode=output.phase)
         if output is not None:
-            return self.track(nav.t, x, y, z, nav.heading_rad, nav.yaw_rate_rps, self._led_sample(output, nav.t))
+            d = self.d
+            return self.track(nav.t, x, y, z, nav.heading_rad, nav.yaw_rate_rps,
+                              self._led_sample(output, nav.t, d.feedforward_lead_s), d)
         bearing = math.atan2(target_xy[1] - y, target_xy[0] - x) if finite(x, y) else nav.heading_rad
         return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, bearing, mode="homing")
 
-    def _led_sample(self, output, t):
-        """The reference at t, its turn-rate feedforward taken feedforward_lead_s later (the
-        turn lag's delay made up; ControllerGains.feedforward_lead_lags)."""
+    @staticmethod
+    def _led_sample(output, t, lead_s):
+        """The reference at t, its turn-rate feedforward taken lead_s later (the turn lag's delay
+        made up; ControllerGains.feedforward_lead_lags)."""
         ref = output.sample(t)
-        # (DerivedGains.feedforward_lead_s, without deriving every gain twice per sample)
-        lead = self.g.feedforward_lead_lags * self.scales.turn_time_constant_s if finite(t) else 0.0
-        if lead <= 0.0 or ref is None:
+        if not (lead_s > 0.0 and finite(t)) or ref is None:
             return ref
-        return ref._replace(turn_rate_rps=output.sample(t + lead).turn_rate_rps)
+        return ref._replace(turn_rate_rps=output.sample(t + lead_s).turn_rate_rps)
 
     @staticmethod
     def _air_offset(x, y, z, sink_mps, wind, target_xy):
@@ -360,9 +361,10 @@ class TrackingController:
         self.last = BrakeCommand(left, right, right - left, 0.5 * (left + right), 0.0, "identification")
         return self.last
 
-    def track(self, t, x, y, z, heading, yaw_rate, ref):
-        """ref: ReferenceSample (x, y, heading, turn-rate feedforward) at time t. Returns BrakeCommand."""
-        g, d = self.g, self.d
+    def track(self, t, x, y, z, heading, yaw_rate, ref, d=None):
+        """ref: ReferenceSample (x, y, heading, turn-rate feedforward) at time t. Returns BrakeCommand.
+        d: the gains the caller derived for this sample (derived once per sample)."""
+        g, d = self.g, d or self.d
         if not finite(t, x, y, z, heading, yaw_rate) or ref is None or not finite(*ref):
             return self.hold("invalid_input")
         self.map.update(t, self.last.asym, yaw_rate, ref.turn_rate_rps)
