@@ -40,13 +40,19 @@ def analyse(dec):
     cmd = np.array([[m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, *m.position[:2]]
                     for _, m in dec["/parafoil/brake_cmd"] if len(m.position) >= 2]).reshape(-1, 3)
     plans = [p for p in (plan_from_trajectory(m) for _, m in dec["/parafoil/guidance/trajectory"]) if p is not None]
-    solves, restarts, last_count = [], [], 0
+    solves, restarts, last_count, last_instance = [], [], 0, None
     for _, m in dec["/parafoil/guidance/diagnostics"]:
         v = diagnostic_values(m)
-        # a guidance node that restarted counts its plans from 1 again: the restart is in the bag
-        if isinstance(v.get("plans"), int):
-            if v["plans"] < last_count:
+        # a restarted guidance node has a new instance id; in bags from before the id, it counts
+        # its plans from 1 again
+        instance = v.get("instance")
+        if instance is not None:
+            if last_instance is not None and instance != last_instance:
                 restarts.append(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9)
+            last_instance = instance
+        elif isinstance(v.get("plans"), int) and v["plans"] < last_count:
+            restarts.append(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9)
+        if isinstance(v.get("plans"), int):
             last_count = v["plans"]
         if v.get("new_plan") is True and "solve_time_ms" in v:
             solves.append((m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, v["solve_time_ms"],

@@ -12,6 +12,7 @@ controller uses it to act on the newest plan in lockstep runs).
 import math
 import threading
 import time
+import uuid
 from dataclasses import dataclass
 
 from parafoil_common.core import HeadingCommand, StampGate
@@ -63,6 +64,9 @@ class GuidanceNode(Node):
             describe = (f"SCP N={settings.nodes}, replan every {settings.replan_period_turns} / k or "
                         f"{settings.replan_deviation_radii} min turn radii off")
         self.wind_wait_s = declare_settings(self, GuidanceNodeSettings).wind_wait_s
+        # one id per process, in every diagnostic: a restart shows in a bag even when the recorder
+        # discovers the new process late (its plan counter may then already be past the old one's)
+        self.instance = uuid.uuid4().hex[:12]
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import PointStamped, PoseStamped
         from nav_msgs.msg import Odometry, Path
@@ -267,6 +271,7 @@ class GuidanceNode(Node):
         self._diag(t, level, text, values)
 
     def _diag(self, t, level, text, values):
+        values = {"instance": self.instance, "plans": self.plans, **values}
         self.pub_diag.publish(diagnostic_array(t, "parafoil/guidance", level, text, values))
 
     def close(self):

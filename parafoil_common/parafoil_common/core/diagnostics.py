@@ -17,8 +17,8 @@ FLOAT_LIST = "float_list"
 
 SCHEMAS = {
     "parafoil/guidance": {
-        "plans": int, "new_plan": bool, "processing_ms": float, "iterations": int, "solve_time_ms": float,
-        "iteration_times_ms": FLOAT_LIST, "cost": float, "terminal_miss_m": float,
+        "instance": str, "plans": int, "new_plan": bool, "processing_ms": float, "iterations": int,
+        "solve_time_ms": float, "iteration_times_ms": FLOAT_LIST, "cost": float, "terminal_miss_m": float,
         "terminal_heading_error_rad": float, "converged": bool, "status": str, "last_error": str,
         "reachable_miss_lower_bound_m": float, "reach_margin": float, "final_approach_released": bool,
         "authority_recovered": bool,
