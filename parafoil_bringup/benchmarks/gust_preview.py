@@ -68,7 +68,13 @@ def current_gust_run(scn):
     return run(scn, observer=observe)
 
 
-def unpredictable_displacement(seeds=1000, last_s=8.0, start_m=100.0, sink_mps=3.1, airspeed_mps=7.3,
+# the Snowflake's trim, the default campaign's vehicle: airspeed as published (Yakimenko 2015, Table 5.3,
+# snowflake.yaml), sink as the campaigns identify it; used when no run identified a vehicle
+SNOWFLAKE_AIRSPEED_MPS, SNOWFLAKE_SINK_MPS = 7.3, 3.1
+
+
+def unpredictable_displacement(seeds=1000, last_s=8.0, start_m=100.0, sink_mps=SNOWFLAKE_SINK_MPS,
+                               airspeed_mps=SNOWFLAKE_AIRSPEED_MPS,
                                tau_s=None, level="light"):
     """(std along, std across the mean wind, median magnitude), m: the touchdown displacement the
     gust innovation over the last `last_s` seconds causes, integral of g(t) - g(t0) exp(-(t - t0)
@@ -157,7 +163,8 @@ def main(argv=None):
     print(f"plot: {os.path.join(a.out, 'dispersion_cdf.png')}")
     # the innovation at the flown vehicle's identified airspeed and sink (VehicleScales.as_list order)
     scales = np.array([r[1]["vehicle_scales"] for r in res if r[1]["vehicle_scales"]])
-    air, sink = (float(np.median(scales[:, 3])), float(np.median(scales[:, 4]))) if scales.size else (7.3, 3.1)
+    air, sink = (float(np.median(scales[:, 3])), float(np.median(scales[:, 4]))) if scales.size else (
+        SNOWFLAKE_AIRSPEED_MPS, SNOWFLAKE_SINK_MPS)
     for last_s in (4.0, 8.0, 12.0):
         along, across, med = unpredictable_displacement(last_s=last_s, start_m=max(100.0, sink * last_s + 20.0),
                                                         sink_mps=sink, airspeed_mps=air)
