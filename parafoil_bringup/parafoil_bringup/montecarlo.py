@@ -6,8 +6,10 @@ so a killed campaign loses at most the runs in flight and ``--resume`` continues
 runs.jsonl alone (``--summarize DIR`` redoes it): DIR/summary.json ({"runs": [...], "stats":
 {...}}; with both guidances, "stats" holds one block per guidance plus the EM/SCP ratio, and
 DIR/<guidance>/summary.json the single-guidance layout), DIR/dispersion_cdf.png,
-DIR/trajectories.png. Backends: ``local`` (this machine's processes) or ``dask`` (a LocalCluster,
-or ``--scheduler tcp://host:8786``). The last line printed is the figures as JSON.
+DIR/trajectories.png. ``--compare A B``: two campaigns flown on the same seeds, paired seed by
+seed (B - A with bootstrap intervals, core/comparison.py). Backends: ``local`` (this machine's
+processes) or ``dask`` (a LocalCluster, or ``--scheduler tcp://host:8786``). The last line
+printed is the figures as JSON.
 """
 import argparse
 import json
@@ -18,6 +20,7 @@ import time
 
 from .core.campaign import CampaignError, campaign_cases, load_campaign, scenario, statistics
 from .core.closed_loop import run
+from .core.comparison import KEYS, comparison_line, paired_difference
 from .core.executors import BACKENDS
 from .core.run_log import CAMPAIGN_FILE, RUNS_FILE, RunLog, campaign_key, read_runs
 
@@ -147,7 +150,11 @@ def main(argv=None):
                                                           "campaign and guidance")
     ap.add_argument("--summarize", metavar="DIR", default=None, help="only recompute summary and plots of DIR")
     ap.add_argument("--no-progress", action="store_true")
+    ap.add_argument("--compare", nargs=2, metavar=("A", "B"), default=None,
+                    help="only compare two campaign directories flown on the same seeds (B - A, paired per seed)")
     args = ap.parse_args(argv)
+    if args.compare:
+        return compare(*args.compare)
     if args.summarize:
         try:
             _, flat, crashed = summarize(args.summarize)
@@ -184,6 +191,36 @@ def main(argv=None):
     if any(r[3] for r in results.values()):
         return 130
     return 1 if any(r[2] for r in results.values()) else 0
+
+
+def compare(dir_a, dir_b):
+    """Paired comparison of two campaign directories (their runs.jsonl): one line per guidance and
+    figure on stderr, the figures as JSON last on stdout. Exit 2 if a directory holds no runs or
+    the two share no seed."""
+    runs = []
+    for d in (dir_a, dir_b):
+        path = os.path.join(d, RUNS_FILE)
+        if not os.path.isfile(path):
+            print(f"montecarlo: cannot compare: {path} does not exist", file=sys.stderr)
+            return 2
+        records, warnings = read_runs(path)
+        for w in warnings:
+            print(f"montecarlo: warning: {w}", file=sys.stderr)
+        runs.append(records)
+    flat = {}
+    for g in sorted({r.get("guidance") for r in runs[0]} & {r.get("guidance") for r in runs[1]} - {None}):
+        for key in KEYS:
+            c = paired_difference(runs[0], runs[1], guidance=g, key=key)
+            if c is not None:
+                print("montecarlo: " + comparison_line(c), file=sys.stderr)
+                flat[f"{g}_{key}"] = {k: (round(v, 3) if isinstance(v, float) else [round(x, 3) for x in v]
+                                          if isinstance(v, list) else v)
+                                      for k, v in c.items() if k not in ("guidance", "key")}
+    if not flat:
+        print(f"montecarlo: cannot compare: {dir_a} and {dir_b} share no seed of any guidance", file=sys.stderr)
+        return 2
+    print(json.dumps(flat))
+    return 0
 
 
 def _cases_table(results, out_dir):
