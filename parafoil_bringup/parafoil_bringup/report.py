@@ -31,32 +31,31 @@ def decode(messages):
 
 
 def analyse(dec):
-    from parafoil_common.ros_interface import diagnostic_values, odometry_state, plan_from_trajectory
+    from parafoil_common.ros_interface import diagnostic_values, odometry_state, plan_from_trajectory, to_sec
     odom = [odometry_state(m) for _, m in dec["/parafoil/odom"]]
     if not odom:
         raise BagError("the bag holds no /parafoil/odom messages: nothing to report")
     t = np.array([o.t for o in odom])
     pos = np.array([o.position_m for o in odom])
-    cmd = np.array([[m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, *m.position[:2]]
+    cmd = np.array([[to_sec(m.header.stamp), *m.position[:2]]
                     for _, m in dec["/parafoil/brake_cmd"] if len(m.position) >= 2]).reshape(-1, 3)
     plans = [p for p in (plan_from_trajectory(m) for _, m in dec["/parafoil/guidance/trajectory"]) if p is not None]
     solves, restarts, last_count, last_instance = [], [], 0, None
     for _, m in dec["/parafoil/guidance/diagnostics"]:
-        v = diagnostic_values(m)
+        v, stamp = diagnostic_values(m), to_sec(m.header.stamp)
         # a restarted guidance node has a new instance id; in bags from before the id, it counts
         # its plans from 1 again
-        instance = v.get("instance")
+        instance, count = v.get("instance"), v.get("plans")
         if instance is not None:
             if last_instance is not None and instance != last_instance:
-                restarts.append(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9)
+                restarts.append(stamp)
             last_instance = instance
-        elif isinstance(v.get("plans"), int) and v["plans"] < last_count:
-            restarts.append(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9)
-        if isinstance(v.get("plans"), int):
-            last_count = v["plans"]
+        elif isinstance(count, int) and count < last_count:
+            restarts.append(stamp)
+        if isinstance(count, int):
+            last_count = count
         if v.get("new_plan") is True and "solve_time_ms" in v:
-            solves.append((m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, v["solve_time_ms"],
-                           v.get("iterations", 0), v.get("status", "")))
+            solves.append((stamp, v["solve_time_ms"], v.get("iterations", 0), v.get("status", "")))
     summary = {"flight_time_s": float(t[-1] - t[0]), "odometry_samples": len(t), "plans": len(plans),
                "guidance_restarts_at_s": restarts}
     if dec["/parafoil/touchdown"]:

@@ -7,10 +7,8 @@ from parafoil_bringup.core.comparison import paired_difference, paired_runs
 from parafoil_bringup.montecarlo import main
 
 
-def runs(values, guidance="scp", heading=None):
-    return [{"seed": s, "guidance": guidance, "miss_m": float(v),
-             "heading_error_deg": float(heading[i]) if heading is not None else 1.0}
-            for i, (s, v) in enumerate(values)]
+def runs(values, guidance="scp"):
+    return [{"seed": s, "guidance": guidance, "miss_m": float(v), "heading_error_deg": 1.0} for s, v in values]
 
 
 def test_a_constant_shift_is_measured_exactly():

@@ -247,7 +247,7 @@ class GuidanceNode(Node):
             else:
                 self.get_logger().warning(msg)
         p = self.guidance.output
-        values = {"plans": self.plans, "new_plan": plan is not None, "processing_ms": (time.perf_counter() - w0) * 1e3}
+        values = {"new_plan": plan is not None, "processing_ms": (time.perf_counter() - w0) * 1e3}
         if heading_cmd is not None:
             values.update(output="heading_cmd", phase=heading_cmd.phase, heading_cmd_rad=heading_cmd.heading_rad)
         if plan is not None:
