@@ -10,6 +10,7 @@ parafoil_control:
     along_gain_radii: 0.3  # symmetric brake per min turn radius of along-track error, ahead -> brake: k_along = this / R [settable in flight]
     along_integral_turns: 5.0  # along-track integral time in 1 / k (the time to turn 1 rad at full deflection): k_along_i = k_along k / this [settable in flight]
     feedforward_lead_lags: 1.0  # the reference's turn rate is fed forward this many turn lags early: a first-order turn lag tau ends a step of turn rate dr dr tau of heading behind, a command tau early ends it on the reference's heading; 0 = the rate at the reference's own time [settable in flight]
+    switch_catch_up: true  # on a new reference, the turn its first lead window asks for beyond the old one's (which the lead skips: those commands were due before the plan existed) is fed forward over that window; false = left to the heading feedback [settable in flight]
     ds_trim: 0.2  # nominal symmetric brake: authority both ways [settable in flight]
     ds_max: 0.6  # max symmetric brake while tracking [settable in flight]
     flare_time_constants: 3.3  # flare: full symmetric brake for the last this-many turn lags of the descent (the actuator and canopy response) at the identified sink rate [settable in flight]

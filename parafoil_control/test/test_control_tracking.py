@@ -143,3 +143,39 @@ def test_the_feedforward_lead_puts_a_lagged_turn_on_the_reference_heading():
             x, y = x + vel[0] * dt, y + vel[1] * dt
         psi_ref = dr * (steps * dt - 30.0)
         assert psi_ref - psi == pytest.approx(behind, abs=1e-3 * dr * tau), lead
+
+
+def test_a_new_plans_first_turn_is_fed_forward_despite_the_lead():
+    """Independent expectation: a first-order turn lag ends turned by the integral of the turn rate it
+    was commanded (settled, its rate is the command's). Feedforward alone (no heading or cross-track
+    feedback), the lead one lag tau: a plan straight at heading 0 is replaced at 20 s by one that turns
+    at dr for 0.5 s (less than the lead window) and then flies straight. The lead already samples the
+    new plan 0.5 s past its turn, so without the catch-up no command ever asks for it and the canopy
+    stays on heading 0; with it, the canopy ends on the new plan's heading dr 0.5 s."""
+
+    import numpy as np
+    from parafoil_common.core import NavState, ReferenceTrajectory
+    tau, dr, t_switch, turn_s = 0.9, 0.04, 20.0, 0.5
+    v = VehicleScales(turn_gain_rps=0.12, turn_bias_rps=0.0, turn_time_constant_s=tau, speed_mps=17.0,
+                      sink_rate_mps=7.6)
+
+    def plan(t, rate):
+        heading = np.concatenate([[0.0], np.cumsum(rate * np.diff(t))])
+        return ReferenceTrajectory(t=t, x=17.0 * t, y=0 * t, z=2000.0 - 7.6 * t, heading=heading, turn_rate=rate,
+                                   airspeed=17.0 + 0 * t)
+
+    old = plan(np.linspace(0.0, 60.0, 61), np.zeros(60))
+    t_new = np.concatenate([[t_switch, t_switch + turn_s], np.linspace(t_switch + 1.0, 60.0, 40)])
+    new = plan(t_new, np.where(t_new[:-1] < t_switch + turn_s, dr, 0.0))
+    dt = 0.01
+    for catch_up, expected in ((False, 0.0), (True, dr * turn_s)):
+        c = TrackingController(ControllerGains(heading_gain_tau=0.0, feedforward_lead_lags=1.0,
+                                               switch_catch_up=catch_up), v)
+        psi = rate = 0.0
+        for k in range(4000):                  # to t = 40 s: 20 s (22 lags) after the switch
+            t = k * dt
+            nav = NavState(t, np.array([17.0 * t, 0.0, 1900.0]), np.array([17.0, 0.0, -7.6]), psi, rate)
+            cmd = c.follow(nav, old if t < t_switch - 1e-9 else new)
+            rate += (cmd.turn_rate_cmd_rps - rate) * dt / tau
+            psi += rate * dt
+        assert psi == pytest.approx(expected, abs=1e-3 * dr * turn_s), catch_up

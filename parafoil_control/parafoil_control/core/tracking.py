@@ -55,6 +55,10 @@ class ControllerGains:
                                                 "dr tau of heading behind, a command tau early ends it on the "
                                                 "reference's heading; 0 = the rate at the reference's own time",
                                            0.0, 10.0, in_flight=True)
+    switch_catch_up: bool = setting(True, "on a new reference, the turn its first lead window asks for beyond the "
+                                          "old one's (which the lead skips: those commands were due before the "
+                                          "plan existed) is fed forward over that window; false = left to the "
+                                          "heading feedback", in_flight=True)
     ds_trim: float = setting(0.2, "nominal symmetric brake: authority both ways", 0.0, 1.0, in_flight=True)
     ds_max: float = setting(0.6, "max symmetric brake while tracking", 0.0, 1.0, in_flight=True)
     flare_time_constants: float = setting(3.3, "flare: full symmetric brake for the last this-many turn lags of "
@@ -248,6 +252,8 @@ class TrackingController:
         self.jam_new = None               # the side that jammed on the last sample (None: no news)
         self.identified_new = False       # the identification ended on the last sample
         self.i_along = 0.0
+        self._reference = None            # the reference trajectory followed on the last sample
+        self._catch_up = None             # (from t, until t, extra turn rate rad/s): _switch_catch_up
         self.last = BrakeCommand(0.0, 0.0, 0.0, 0.0, 0.0, "init")
         self._t_prev = None
         if scales is not None:
@@ -311,14 +317,37 @@ class TrackingController:
             return cmd
         x, y, z = nav.position_m
         if isinstance(output, HeadingCommand):
+            self._reference = None
             return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, output.heading_rad,
                                       mode=output.phase)
         if output is not None:
             d = self.d
-            return self.track(nav.t, x, y, z, nav.heading_rad, nav.yaw_rate_rps,
-                              self._led_sample(output, nav.t, d.feedforward_lead_s), d)
+            ref = self._led_sample(output, nav.t, d.feedforward_lead_s)
+            if output is not self._reference:
+                self._switch_catch_up(nav.t, self._reference, output, d.feedforward_lead_s)
+                self._reference = output
+            c = self._catch_up
+            if c is not None and ref is not None and c[0] <= nav.t < c[1]:
+                ref = ref._replace(turn_rate_rps=ref.turn_rate_rps + c[2])
+            return self.track(nav.t, x, y, z, nav.heading_rad, nav.yaw_rate_rps, ref, d)
+        self._reference = None
         bearing = math.atan2(target_xy[1] - y, target_xy[0] - x) if finite(x, y) else nav.heading_rad
         return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, bearing, mode="homing")
+
+    def _switch_catch_up(self, t, old, new, lead_s):
+        """A new reference at t: the lead has already commanded the old one's turn rates up to t + lead_s,
+        and the new one's turn over [t, t + lead_s] (a plan often turns hardest at its start) would never
+        be commanded: the heading feedback alone would make it up, over its own time constant. The
+        difference between the two turns is fed forward over the lead window instead (its integral is
+        that heading exactly), so a lagged turn ends on the new reference's heading. Not from a homing
+        or heading-hold output (old None): no turn of the old output is in the pipe to compare with."""
+        self._catch_up = None
+        if old is None or not (self.g.switch_catch_up and lead_s > 0.0 and finite(t)):
+            return
+        turn_new = new.sample(t + lead_s).heading_rad - new.sample(t).heading_rad
+        turn_old = old.sample(t + lead_s).heading_rad - old.sample(t).heading_rad
+        if finite(turn_new, turn_old):
+            self._catch_up = (t, t + lead_s, (turn_new - turn_old) / lead_s)
 
     @staticmethod
     def _led_sample(output, t, lead_s):
