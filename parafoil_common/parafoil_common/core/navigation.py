@@ -7,7 +7,9 @@ import numpy as np
 
 @dataclass
 class NavState:
-    """Navigation sample, ENU world frame, SI. heading: CCW from east (yaw); yaw_rate: d heading/dt."""
+    """Navigation sample, ENU world frame, SI. heading: CCW from east (yaw); yaw_rate: the body z rate
+    (the gyro's; nav_msgs/Odometry's twist is in base_link, REP-105), which is d heading/dt in level
+    flight and d heading/dt x cos(roll) cos(pitch) in a steady banked turn."""
 
     t: float
     position_m: np.ndarray
