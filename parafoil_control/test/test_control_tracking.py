@@ -179,3 +179,49 @@ def test_a_new_plans_first_turn_is_fed_forward_despite_the_lead():
             rate += (cmd.turn_rate_cmd_rps - rate) * dt / tau
             psi += rate * dt
         assert psi == pytest.approx(expected, abs=1e-3 * dr * turn_s), catch_up
+
+
+def test_the_flare_holds_a_time_to_go_and_eases_instead_of_toggling():
+    """Independent expectations. (1) The flare line is the height whose time to go at the measured
+    sink is flare_time_constants turn lags: a canopy sinking faster flares higher, in proportion.
+    (2) Below it the brake ramps linearly to flare_brake over flare_ramp_fraction of the flare
+    height. (3) A canopy whose sink follows its brake (a first-order lag from 7.5 m/s at the
+    tracking brake to 3 m/s at full brake) descends without the brake ever stepping back and forth:
+    while the brake is between its ends, z / sink stays near the flare's time to go (the exponential
+    flare's descent), until the height asks for less sink than full brake gives. (4) A sample
+    without a usable sink flares at the identified height."""
+    import numpy as np
+    from parafoil_common.core import NavState, ReferenceTrajectory
+    v = VehicleScales(turn_gain_rps=0.12, turn_bias_rps=0.0, turn_time_constant_s=0.9, speed_mps=17.0,
+                      sink_rate_mps=7.5)
+    c = TrackingController(ControllerGains(), v)
+    d = c.d
+    lag = c.g.flare_time_constants * 0.9
+    assert d.flare_lag_s == pytest.approx(lag) and d.flare_altitude_m == pytest.approx(lag * 7.5)
+    assert d.flare_ramp_m == pytest.approx(c.g.flare_ramp_fraction * lag * 7.5)
+    for sink in (6.0, 7.5, 9.0):
+        line = lag * sink
+        assert c.flare_fraction(line + 0.01, sink, d) == 0.0
+        assert c.flare_fraction(line - 0.5 * d.flare_ramp_m, sink, d) == pytest.approx(0.5)
+        assert c.flare_fraction(line - d.flare_ramp_m, sink, d) == pytest.approx(1.0)
+    for bad in (float("nan"), -1.0, None):
+        assert c.flare_fraction(d.flare_altitude_m - 0.5 * d.flare_ramp_m, bad, d) == pytest.approx(0.5)
+
+    t = np.linspace(0.0, 100.0, 101)
+    ref = ReferenceTrajectory(t=t, x=17.0 * t, y=0 * t, z=60.0 - 7.5 * t, heading=0 * t, turn_rate=np.zeros(100),
+                              airspeed=17.0 + 0 * t)
+    dt, z, sink, brakes, ratios = 0.1, 40.0, 7.5, [], []
+    for k in range(400):
+        nav = NavState(k * dt, np.array([17.0 * k * dt, 0.0, z]), np.array([17.0, 0.0, -sink]), 0.0, 0.0)
+        cmd = c.follow(nav, ref)
+        brakes.append(cmd.sym)
+        target = 7.5 - 4.5 * (cmd.sym - c.g.ds_trim) / (1.0 - c.g.ds_trim)
+        sink += (target - sink) * dt / 0.9
+        z -= sink * dt
+        if c.g.ds_trim + 0.05 < cmd.sym < c.g.flare_brake - 0.05:     # on the ramp: the sink follows the height
+            ratios.append(z / sink)
+        if z <= 0.5:
+            break
+    assert np.all(np.diff(brakes) >= -0.02), "the flare's brake stepped back"
+    assert len(ratios) >= 10 and brakes[-1] == pytest.approx(c.g.flare_brake)   # 3 m/s is this canopy's least sink
+    assert np.median(ratios) == pytest.approx(lag, rel=0.35)

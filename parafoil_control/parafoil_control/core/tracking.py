@@ -61,9 +61,17 @@ class ControllerGains:
                                           "heading feedback", in_flight=True)
     ds_trim: float = setting(0.2, "nominal symmetric brake: authority both ways", 0.0, 1.0, in_flight=True)
     ds_max: float = setting(0.6, "max symmetric brake while tracking", 0.0, 1.0, in_flight=True)
-    flare_time_constants: float = setting(3.3, "flare: full symmetric brake for the last this-many turn lags of "
-                                               "the descent (the actuator and canopy response) at the identified "
-                                               "sink rate", 0.0, 100.0, in_flight=True)
+    flare_time_constants: float = setting(3.3, "flare: the symmetric brake goes to flare_brake over the last "
+                                               "this-many turn lags of the descent (the actuator and canopy "
+                                               "response), the time to go taken at the measured sink rate (the "
+                                               "identified one when the sample has none)", 0.0, 100.0,
+                                          in_flight=True)
+    flare_ramp_fraction: float = setting(0.3, "the flare's brake ramps from the tracking brake to flare_brake as the "
+                                              "height falls below the flare line (flare_time_constants x tau x the "
+                                              "measured sink) by up to this fraction of the flare height at the "
+                                              "identified sink: the sink is held near height / (3.3 tau), an "
+                                              "exponential flare, and a brake that slows the sink eases off instead "
+                                              "of toggling", 0.01, 10.0, in_flight=True)
     flare_brake: float = setting(1.0, "flare symmetric brake", 0.0, 1.0, in_flight=True)
 
     def derive(self, v: VehicleScales) -> "DerivedGains":
@@ -74,6 +82,8 @@ class ControllerGains:
             cross_sat_m=self.cross_sat_radii * v.turn_radius_m, max_turn_rate_rps=self.feedback_authority *
             v.turn_gain_rps, k_along=k_along, k_along_i=k_along * v.turn_gain_rps / self.along_integral_turns,
             flare_altitude_m=self.flare_time_constants * v.turn_time_constant_s * v.sink_rate_mps,
+            flare_ramp_m=self.flare_ramp_fraction * self.flare_time_constants * v.turn_time_constant_s *
+            v.sink_rate_mps, flare_lag_s=self.flare_time_constants * v.turn_time_constant_s,
             feedforward_lead_s=self.feedforward_lead_lags * v.turn_time_constant_s)
 
 
@@ -87,13 +97,16 @@ class DerivedGains:
     max_turn_rate_rps: float    # feedback turn-rate limit (rad/s)
     k_along: float              # symmetric brake per m of along-track error (1/m)
     k_along_i: float            # along-track integral gain (1/m/s)
-    flare_altitude_m: float     # full symmetric brake below this height (m)
+    flare_altitude_m: float     # the flare starts below this height at the identified sink (m)
+    flare_ramp_m: float         # ... and reaches flare_brake this much lower (m)
+    flare_lag_s: float          # the flare line: this time to go at the measured sink (s)
     feedforward_lead_s: float   # the turn-rate feedforward is the reference's this much later (s)
 
     def describe(self) -> str:
         return (f"k_heading {self.k_heading:.3f} 1/s, k_cross {self.k_cross:.5f} rad/s/m, cross clip "
                 f"{self.cross_sat_m:.1f} m, feedback limit {self.max_turn_rate_rps:.3f} rad/s, k_along "
-                f"{self.k_along:.4f} 1/m, k_along_i {self.k_along_i:.5f} 1/m/s, flare {self.flare_altitude_m:.1f} m, "
+                f"{self.k_along:.4f} 1/m, k_along_i {self.k_along_i:.5f} 1/m/s, flare {self.flare_altitude_m:.1f} m "
+                f"(time to go {self.flare_lag_s:.2f} s, ramp {self.flare_ramp_m:.1f} m), "
                 f"feedforward lead {self.feedforward_lead_s:.2f} s")
 
 
@@ -319,7 +332,7 @@ class TrackingController:
         if isinstance(output, HeadingCommand):
             self._reference = None
             return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, output.heading_rad,
-                                      mode=output.phase)
+                                      mode=output.phase, sink_mps=-float(nav.velocity_mps[2]))
         if output is not None:
             d = self.d
             ref = self._led_sample(output, nav.t, d.feedforward_lead_s)
@@ -329,10 +342,12 @@ class TrackingController:
             c = self._catch_up
             if c is not None and ref is not None and c[0] <= nav.t < c[1]:
                 ref = ref._replace(turn_rate_rps=ref.turn_rate_rps + c[2])
-            return self.track(nav.t, x, y, z, nav.heading_rad, nav.yaw_rate_rps, ref, d)
+            return self.track(nav.t, x, y, z, nav.heading_rad, nav.yaw_rate_rps, ref, d,
+                              sink_mps=-float(nav.velocity_mps[2]))
         self._reference = None
         bearing = math.atan2(target_xy[1] - y, target_xy[0] - x) if finite(x, y) else nav.heading_rad
-        return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, bearing, mode="homing")
+        return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, bearing, mode="homing",
+                                  sink_mps=-float(nav.velocity_mps[2]))
 
     def _switch_catch_up(self, t, old, new, lead_s):
         """A new reference at t: the lead has already commanded the old one's turn rates up to t + lead_s,
@@ -390,9 +405,20 @@ class TrackingController:
         self.last = BrakeCommand(left, right, right - left, 0.5 * (left + right), 0.0, "identification")
         return self.last
 
-    def track(self, t, x, y, z, heading, yaw_rate, ref, d=None):
+    def flare_fraction(self, z, sink_mps, d) -> float:
+        """How far into the flare (0 = none, 1 = flare_brake) at height z (m) and measured sink rate (m/s).
+        The flare line is the height the time to go at that sink is flare_lag_s; the brake ramps over
+        flare_ramp_m below it. A flare slows the sink, which lowers the line: the brake eases, and the
+        descent settles near height / flare_lag_s (the exponential flare of autoland laws), so the
+        float no longer depends on the sink the flare starts at. Without a finite, positive sink, the
+        line is the identified flare height."""
+        line = d.flare_lag_s * sink_mps if finite(sink_mps) and sink_mps > 0.0 else d.flare_altitude_m
+        return min(max((line - z) / d.flare_ramp_m, 0.0), 1.0)
+
+    def track(self, t, x, y, z, heading, yaw_rate, ref, d=None, sink_mps=None):
         """ref: ReferenceSample (x, y, heading, turn-rate feedforward) at time t. Returns BrakeCommand.
-        d: the gains the caller derived for this sample (derived once per sample)."""
+        d: the gains the caller derived for this sample (derived once per sample); sink_mps: the
+        measured sink rate (m/s, for the flare; None = the identified one)."""
         g, d = self.g, d or self.d
         if not finite(t, x, y, z, heading, yaw_rate) or ref is None or not finite(*ref):
             return self.hold("invalid_input")
@@ -409,20 +435,21 @@ class TrackingController:
         sym = min(max(sym_unsat, 0.0), g.ds_max)
         if sym == sym_unsat or (sym_unsat > g.ds_max) != (along > 0):
             self.i_along += along * dt
-        if z < d.flare_altitude_m:
-            return self._finish(t, g.flare_brake, rate, "flare", d)
+        f = self.flare_fraction(z, sink_mps, d)
+        if f > 0.0:
+            return self._finish(t, sym + (g.flare_brake - sym) * f, rate, "flare", d)
         return self._finish(t, sym, rate, "track", d)
 
-    def steer_heading(self, t, z, heading, yaw_rate, heading_des, ff=0.0, mode="heading"):
-        """Heading hold (baseline guidance, homing fallback)."""
+    def steer_heading(self, t, z, heading, yaw_rate, heading_des, ff=0.0, mode="heading", sink_mps=None):
+        """Heading hold (baseline guidance, homing fallback); sink_mps as in track()."""
         g, d = self.g, self.d
         if not finite(t, z, heading, yaw_rate, heading_des, ff):
             return self.hold("invalid_input")
         self.map.update(t, self.last.asym, yaw_rate)
         rate = ff + d.k_heading * wrap_pi(heading_des - heading)
-        flare = z < d.flare_altitude_m
-        sym = g.flare_brake if flare else g.ds_trim
-        return self._finish(t, sym, rate, "flare" if flare else mode, d)
+        f = self.flare_fraction(z, sink_mps, d)
+        sym = g.ds_trim + (g.flare_brake - g.ds_trim) * f
+        return self._finish(t, sym, rate, "flare" if f > 0.0 else mode, d)
 
     def hold(self, mode):
         """Bad input: keep the last finite command (never emit NaN)."""
