@@ -206,6 +206,8 @@ def test_the_flare_holds_a_time_to_go_and_eases_instead_of_toggling():
         assert c.flare_fraction(line - d.flare_ramp_m, sink, d) == pytest.approx(1.0)
     for bad in (float("nan"), -1.0, None):
         assert c.flare_fraction(d.flare_altitude_m - 0.5 * d.flare_ramp_m, bad, d) == pytest.approx(0.5)
+    off = TrackingController(ControllerGains(flare_time_constants=0.0), v)     # a setting's low end: no flare
+    assert off.flare_fraction(0.1, 7.5, off.d) == 0.0
 
     t = np.linspace(0.0, 100.0, 101)
     ref = ReferenceTrajectory(t=t, x=17.0 * t, y=0 * t, z=60.0 - 7.5 * t, heading=0 * t, turn_rate=np.zeros(100),

@@ -413,6 +413,8 @@ class TrackingController:
         float no longer depends on the sink the flare starts at. Without a finite, positive sink, the
         line is the identified flare height."""
         line = d.flare_lag_s * sink_mps if finite(sink_mps) and sink_mps > 0.0 else d.flare_altitude_m
+        if not d.flare_ramp_m > 0.0:            # flare_time_constants 0: no flare
+            return 0.0
         return min(max((line - z) / d.flare_ramp_m, 0.0), 1.0)
 
     def track(self, t, x, y, z, heading, yaw_rate, ref, d=None, sink_mps=None):
