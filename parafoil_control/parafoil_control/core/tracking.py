@@ -77,13 +77,14 @@ class ControllerGains:
     def derive(self, v: VehicleScales) -> "DerivedGains":
         k_heading = self.heading_gain_tau / v.turn_time_constant_s
         k_along = self.along_gain_radii / v.turn_radius_m
+        flare_lag_s = self.flare_time_constants * v.turn_time_constant_s
+        flare_altitude_m = flare_lag_s * v.sink_rate_mps
         return DerivedGains(
             k_heading=k_heading, k_cross=k_heading ** 2 / (4.0 * self.cross_track_damping ** 2 * v.speed_mps),
             cross_sat_m=self.cross_sat_radii * v.turn_radius_m, max_turn_rate_rps=self.feedback_authority *
             v.turn_gain_rps, k_along=k_along, k_along_i=k_along * v.turn_gain_rps / self.along_integral_turns,
-            flare_altitude_m=self.flare_time_constants * v.turn_time_constant_s * v.sink_rate_mps,
-            flare_ramp_m=self.flare_ramp_fraction * self.flare_time_constants * v.turn_time_constant_s *
-            v.sink_rate_mps, flare_lag_s=self.flare_time_constants * v.turn_time_constant_s,
+            flare_altitude_m=flare_altitude_m, flare_ramp_m=self.flare_ramp_fraction * flare_altitude_m,
+            flare_lag_s=flare_lag_s,
             feedforward_lead_s=self.feedforward_lead_lags * v.turn_time_constant_s)
 
 
@@ -329,10 +330,11 @@ class TrackingController:
                 if self.identified_new else None
             return cmd
         x, y, z = nav.position_m
+        sink = -float(nav.velocity_mps[2])     # the flare's time to go
         if isinstance(output, HeadingCommand):
             self._reference = None
             return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, output.heading_rad,
-                                      mode=output.phase, sink_mps=-float(nav.velocity_mps[2]))
+                                      mode=output.phase, sink_mps=sink)
         if output is not None:
             d = self.d
             ref = self._led_sample(output, nav.t, d.feedforward_lead_s)
@@ -343,11 +345,11 @@ class TrackingController:
             if c is not None and ref is not None and c[0] <= nav.t < c[1]:
                 ref = ref._replace(turn_rate_rps=ref.turn_rate_rps + c[2])
             return self.track(nav.t, x, y, z, nav.heading_rad, nav.yaw_rate_rps, ref, d,
-                              sink_mps=-float(nav.velocity_mps[2]))
+                              sink_mps=sink)
         self._reference = None
         bearing = math.atan2(target_xy[1] - y, target_xy[0] - x) if finite(x, y) else nav.heading_rad
         return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, bearing, mode="homing",
-                                  sink_mps=-float(nav.velocity_mps[2]))
+                                  sink_mps=sink)
 
     def _switch_catch_up(self, t, old, new, lead_s):
         """A new reference at t: the lead has already commanded the old one's turn rates up to t + lead_s,
