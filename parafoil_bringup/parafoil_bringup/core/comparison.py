@@ -38,17 +38,17 @@ def paired_difference(runs_a, runs_b, guidance="scp", key="miss_m", resamples=40
     n = len(seeds)
     if n == 0:
         return None
-    d = vb - va
+    d, ma, mb = vb - va, float(np.median(va)), float(np.median(vb))
     idx = np.random.default_rng(rng_seed).integers(0, n, (resamples, n))
     tails = [50.0 * (1.0 - level), 50.0 * (1.0 + level)]
     mean_ci = np.percentile(d[idx].mean(axis=1), tails)
     median_ci = np.percentile(np.median(vb[idx], axis=1) - np.median(va[idx], axis=1), tails)
     return {
         "guidance": guidance, "key": key, "pairs": n, "dropped": dropped, "level": level,
-        "a_median": float(np.median(va)), "a_p95": float(np.percentile(va, 95)),
-        "b_median": float(np.median(vb)), "b_p95": float(np.percentile(vb, 95)),
+        "a_median": ma, "a_p95": float(np.percentile(va, 95)),
+        "b_median": mb, "b_p95": float(np.percentile(vb, 95)),
         "mean_difference": float(d.mean()), "mean_difference_interval": [float(x) for x in mean_ci],
-        "median_difference": float(np.median(vb) - np.median(va)),
+        "median_difference": mb - ma,
         "median_difference_interval": [float(x) for x in median_ci],
         "b_better": int(np.sum(d < 0.0)), "b_worse": int(np.sum(d > 0.0)),
     }
