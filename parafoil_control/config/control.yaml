@@ -13,6 +13,8 @@ parafoil_control:
     switch_catch_up: true  # on a new reference, the turn its first lead window asks for beyond the old one's (which the lead skips: those commands were due before the plan existed) is fed forward over that window; false = left to the heading feedback [settable in flight]
     ds_trim: 0.2  # nominal symmetric brake: authority both ways [settable in flight]
     ds_max: 0.6  # max symmetric brake while tracking [settable in flight]
+    sink_damping: 1.0  # symmetric brake per unit of the measured sink rate's fractional departure from its low-pass (sink_filter_time_constants): a sink 10 % above its mean adds 0.1 of brake. It damps the canopy's pitch oscillation, which a turn's brake mix excites and the plans' constant sink does not know; 0 = off [settable in flight]
+    sink_filter_time_constants: 7.5  # that low-pass's time constant, in turn lags (the guidance's airspeed and sink filter's: ReplanSettings.filter_time_constants) [settable in flight]
     flare_time_constants: 3.3  # flare: the symmetric brake goes to flare_brake over the last this-many turn lags of the descent (the actuator and canopy response), the time to go taken at the measured sink rate (the identified one when the sample has none) [settable in flight]
     flare_ramp_fraction: 0.3  # the flare's brake ramps from the tracking brake to flare_brake as the height falls below the flare line (flare_time_constants x tau x the measured sink) by up to this fraction of the flare height at the identified sink: the sink is held near height / (3.3 tau), an exponential flare, and a brake that slows the sink eases off instead of toggling [settable in flight]
     flare_brake: 1.0  # flare symmetric brake [settable in flight]

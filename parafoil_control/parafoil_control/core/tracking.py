@@ -61,6 +61,14 @@ class ControllerGains:
                                           "heading feedback", in_flight=True)
     ds_trim: float = setting(0.2, "nominal symmetric brake: authority both ways", 0.0, 1.0, in_flight=True)
     ds_max: float = setting(0.6, "max symmetric brake while tracking", 0.0, 1.0, in_flight=True)
+    sink_damping: float = setting(1.0, "symmetric brake per unit of the measured sink rate's fractional departure "
+                                       "from its low-pass (sink_filter_time_constants): a sink 10 % above its "
+                                       "mean adds 0.1 of brake. It damps the canopy's pitch oscillation, which a "
+                                       "turn's brake mix excites and the plans' constant sink does not know; 0 = "
+                                       "off", 0.0, 10.0, in_flight=True)
+    sink_filter_time_constants: float = setting(7.5, "that low-pass's time constant, in turn lags (the guidance's "
+                                                     "airspeed and sink filter's: ReplanSettings."
+                                                     "filter_time_constants)", 0.1, 1000.0, in_flight=True)
     flare_time_constants: float = setting(3.3, "flare: the symmetric brake goes to flare_brake over the last "
                                                "this-many turn lags of the descent (the actuator and canopy "
                                                "response), the time to go taken at the measured sink rate (the "
@@ -84,7 +92,7 @@ class ControllerGains:
             cross_sat_m=self.cross_sat_radii * v.turn_radius_m, max_turn_rate_rps=self.feedback_authority *
             v.turn_gain_rps, k_along=k_along, k_along_i=k_along * v.turn_gain_rps / self.along_integral_turns,
             flare_altitude_m=flare_altitude_m, flare_ramp_m=self.flare_ramp_fraction * flare_altitude_m,
-            flare_lag_s=flare_lag_s,
+            flare_lag_s=flare_lag_s, sink_filter_tau_s=self.sink_filter_time_constants * v.turn_time_constant_s,
             feedforward_lead_s=self.feedforward_lead_lags * v.turn_time_constant_s)
 
 
@@ -101,6 +109,7 @@ class DerivedGains:
     flare_altitude_m: float     # the flare starts below this height at the identified sink (m)
     flare_ramp_m: float         # ... and reaches flare_brake this much lower (m)
     flare_lag_s: float          # the flare line: this time to go at the measured sink (s)
+    sink_filter_tau_s: float    # the sink damper's low-pass time constant (s)
     feedforward_lead_s: float   # the turn-rate feedforward is the reference's this much later (s)
 
     def describe(self) -> str:
@@ -108,7 +117,7 @@ class DerivedGains:
                 f"{self.cross_sat_m:.1f} m, feedback limit {self.max_turn_rate_rps:.3f} rad/s, k_along "
                 f"{self.k_along:.4f} 1/m, k_along_i {self.k_along_i:.5f} 1/m/s, flare {self.flare_altitude_m:.1f} m "
                 f"(time to go {self.flare_lag_s:.2f} s, ramp {self.flare_ramp_m:.1f} m), "
-                f"feedforward lead {self.feedforward_lead_s:.2f} s")
+                f"sink low-pass {self.sink_filter_tau_s:.2f} s, feedforward lead {self.feedforward_lead_s:.2f} s")
 
 
 @dataclass
@@ -268,6 +277,7 @@ class TrackingController:
         self.i_along = 0.0
         self._reference = None            # the reference trajectory followed on the last sample
         self._catch_up = None             # (from t, until t, extra turn rate rad/s): _switch_catch_up
+        self._sink_low_pass = None        # (t, low-passed sink m/s): _sink_departure
         self.last = BrakeCommand(0.0, 0.0, 0.0, 0.0, 0.0, "init")
         self._t_prev = None
         if scales is not None:
@@ -330,11 +340,12 @@ class TrackingController:
                 if self.identified_new else None
             return cmd
         x, y, z = nav.position_m
-        sink = -float(nav.velocity_mps[2])     # the flare's time to go
+        sink = -float(nav.velocity_mps[2])     # the flare's time to go, the sink damper's input
+        departure = self._sink_departure(nav.t, sink)
         if isinstance(output, HeadingCommand):
             self._reference = None
             return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, output.heading_rad,
-                                      mode=output.phase, sink_mps=sink)
+                                      mode=output.phase, sink_mps=sink, sink_departure=departure)
         if output is not None:
             d = self.d
             ref = self._led_sample(output, nav.t, d.feedforward_lead_s)
@@ -345,11 +356,27 @@ class TrackingController:
             if c is not None and ref is not None and c[0] <= nav.t < c[1]:
                 ref = ref._replace(turn_rate_rps=ref.turn_rate_rps + c[2])
             return self.track(nav.t, x, y, z, nav.heading_rad, nav.yaw_rate_rps, ref, d,
-                              sink_mps=sink)
+                              sink_mps=sink, sink_departure=departure)
         self._reference = None
         bearing = math.atan2(target_xy[1] - y, target_xy[0] - x) if finite(x, y) else nav.heading_rad
         return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, bearing, mode="homing",
-                                  sink_mps=sink)
+                                  sink_mps=sink, sink_departure=departure)
+
+    def _sink_departure(self, t, sink_mps):
+        """The measured sink rate's fractional departure from its low-pass (sink_filter_tau_s), the sink
+        damper's input. The canopy's pitch oscillation (pendulum and phugoid, ~10 turn lags long on the
+        bundled canopies) swings the sink by +-10 % after a turn: the plans, made at a constant sink,
+        then start metres above or below the path the previous one flew. Braking while the sink is fast
+        opposes that swing. 0 on the first sample and on one without a finite, positive sink."""
+        if not (finite(t, sink_mps) and sink_mps > 0.0):
+            return 0.0
+        if self._sink_low_pass is None:
+            self._sink_low_pass = (t, sink_mps)
+            return 0.0
+        t0, mean = self._sink_low_pass
+        mean += (1.0 - math.exp(-max(t - t0, 0.0) / self.d.sink_filter_tau_s)) * (sink_mps - mean)
+        self._sink_low_pass = (t, mean)
+        return (sink_mps - mean) / mean
 
     def _switch_catch_up(self, t, old, new, lead_s):
         """A new reference at t: the lead has already commanded the old one's turn rates up to t + lead_s,
@@ -419,10 +446,11 @@ class TrackingController:
             return 0.0
         return min(max((line - z) / d.flare_ramp_m, 0.0), 1.0)
 
-    def track(self, t, x, y, z, heading, yaw_rate, ref, d=None, sink_mps=None):
+    def track(self, t, x, y, z, heading, yaw_rate, ref, d=None, sink_mps=None, sink_departure=0.0):
         """ref: ReferenceSample (x, y, heading, turn-rate feedforward) at time t. Returns BrakeCommand.
         d: the gains the caller derived for this sample (derived once per sample); sink_mps: the
-        measured sink rate (m/s, for the flare; None = the identified one)."""
+        measured sink rate (m/s, for the flare; None = the identified one); sink_departure: the sink
+        damper's input (_sink_departure)."""
         g, d = self.g, d or self.d
         if not finite(t, x, y, z, heading, yaw_rate) or ref is None or not finite(*ref):
             return self.hold("invalid_input")
@@ -435,7 +463,7 @@ class TrackingController:
         # C1: right of the path (cross < 0) -> turn left (positive rate)
         rate = ff + d.k_heading * wrap_pi(h_ref - heading) - d.k_cross * cross
         # C2: ahead (along > 0) -> more symmetric brake; integral with clamping anti-windup
-        sym_unsat = g.ds_trim + d.k_along * along + d.k_along_i * self.i_along
+        sym_unsat = g.ds_trim + d.k_along * along + d.k_along_i * self.i_along + g.sink_damping * sink_departure
         sym = min(max(sym_unsat, 0.0), g.ds_max)
         if sym == sym_unsat or (sym_unsat > g.ds_max) != (along > 0):
             self.i_along += along * dt
@@ -444,15 +472,17 @@ class TrackingController:
             return self._finish(t, sym + (g.flare_brake - sym) * f, rate, "flare", d)
         return self._finish(t, sym, rate, "track", d)
 
-    def steer_heading(self, t, z, heading, yaw_rate, heading_des, ff=0.0, mode="heading", sink_mps=None):
-        """Heading hold (baseline guidance, homing fallback); sink_mps as in track()."""
+    def steer_heading(self, t, z, heading, yaw_rate, heading_des, ff=0.0, mode="heading", sink_mps=None,
+                      sink_departure=0.0):
+        """Heading hold (baseline guidance, homing fallback); sink_mps and sink_departure as in track()."""
         g, d = self.g, self.d
         if not finite(t, z, heading, yaw_rate, heading_des, ff):
             return self.hold("invalid_input")
         self.map.update(t, self.last.asym, yaw_rate)
         rate = ff + d.k_heading * wrap_pi(heading_des - heading)
         f = self.flare_fraction(z, sink_mps, d)
-        sym = g.ds_trim + (g.flare_brake - g.ds_trim) * f
+        sym = min(max(g.ds_trim + g.sink_damping * sink_departure, 0.0), g.ds_max)
+        sym += (g.flare_brake - sym) * f
         return self._finish(t, sym, rate, "flare" if f > 0.0 else mode, d)
 
     def hold(self, mode):
