@@ -340,14 +340,14 @@ class TrackingController:
                 if self.identified_new else None
             return cmd
         x, y, z = nav.position_m
+        d = self.d
         sink = -float(nav.velocity_mps[2])     # the flare's time to go, the sink damper's input
-        departure = self._sink_departure(nav.t, sink)
+        departure = self._sink_departure(nav.t, sink, d.sink_filter_tau_s)
         if isinstance(output, HeadingCommand):
             self._reference = None
             return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, output.heading_rad,
                                       mode=output.phase, sink_mps=sink, sink_departure=departure)
         if output is not None:
-            d = self.d
             ref = self._led_sample(output, nav.t, d.feedforward_lead_s)
             if output is not self._reference:
                 self._switch_catch_up(nav.t, self._reference, output, d.feedforward_lead_s)
@@ -362,19 +362,20 @@ class TrackingController:
         return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, bearing, mode="homing",
                                   sink_mps=sink, sink_departure=departure)
 
-    def _sink_departure(self, t, sink_mps):
-        """The measured sink rate's fractional departure from its low-pass (sink_filter_tau_s), the sink
-        damper's input. The canopy's pitch oscillation (pendulum and phugoid, ~10 turn lags long on the
-        bundled canopies) swings the sink by +-10 % after a turn: the plans, made at a constant sink,
-        then start metres above or below the path the previous one flew. Braking while the sink is fast
-        opposes that swing. 0 on the first sample and on one without a finite, positive sink."""
+    def _sink_departure(self, t, sink_mps, tau_s):
+        """The measured sink rate's fractional departure from its low-pass (time constant tau_s:
+        DerivedGains.sink_filter_tau_s), the sink damper's input. The canopy's pitch oscillation
+        (pendulum and phugoid, ~10 turn lags long on the heavy canopy) swings the sink by +-10 % after
+        a turn: the plans, made at a constant sink, then start metres above or below the path the
+        previous one flew. Braking while the sink is fast opposes that swing. 0 on the first sample
+        and on one without a finite, positive sink."""
         if not (finite(t, sink_mps) and sink_mps > 0.0):
             return 0.0
         if self._sink_low_pass is None:
             self._sink_low_pass = (t, sink_mps)
             return 0.0
         t0, mean = self._sink_low_pass
-        mean += (1.0 - math.exp(-max(t - t0, 0.0) / self.d.sink_filter_tau_s)) * (sink_mps - mean)
+        mean += (1.0 - math.exp(-max(t - t0, 0.0) / tau_s)) * (sink_mps - mean)
         self._sink_low_pass = (t, mean)
         return (sink_mps - mean) / mean
 
