@@ -14,11 +14,11 @@ from parafoil_sim.core.environment.wind import TurbulenceSettings
 from parafoil_sim.core.simulator import InitialState, SimConfig, Simulator
 from parafoil_sim.core.vehicle import load_vehicle
 
-# the vehicles' trim turn gain, speed and sink (ros2 run parafoil_sim vehicle_tables); lag: a guess,
-# the damper's low-pass is the only gain it sets here
-SCALES = {"heavy": VehicleScales(turn_gain_rps=0.119, turn_bias_rps=0.0, turn_time_constant_s=0.8, speed_mps=16.7,
+# the vehicles' trim turn gain, speed and sink (ros2 run parafoil_sim vehicle_tables) and the turn lag
+# the identification finds (benchmarks/derived_settings.py): the damper's low-pass is 7.5 of it
+SCALES = {"heavy": VehicleScales(turn_gain_rps=0.119, turn_bias_rps=0.0, turn_time_constant_s=0.82, speed_mps=16.7,
                                  sink_rate_mps=7.5),
-          "snowflake": VehicleScales(turn_gain_rps=0.51, turn_bias_rps=0.0, turn_time_constant_s=0.3,
+          "snowflake": VehicleScales(turn_gain_rps=0.51, turn_bias_rps=0.0, turn_time_constant_s=0.45,
                                      speed_mps=6.7, sink_rate_mps=3.04)}
 
 
@@ -49,7 +49,7 @@ def _sink_swing(name, damping):
 def test_the_sink_damper_shrinks_the_pitch_swing_after_a_turn(name):
     free, damped = _sink_swing(name, 0.0), _sink_swing(name, 1.0)
     assert free > 0.01 * SCALES[name].sink_rate_mps, (name, free)    # a swing to damp: the test means something
-    assert damped < 0.85 * free, (name, free, damped)      # measured: 0.80 of it on both
+    assert damped < 0.85 * free, (name, free, damped)      # measured: 0.79 (heavy), 0.66 (Snowflake)
 
 
 def test_the_damper_brakes_by_the_sinks_departure_from_its_first_order_low_pass():
