@@ -346,7 +346,7 @@ class TrackingController:
         if isinstance(output, HeadingCommand):
             self._reference = None
             return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, output.heading_rad,
-                                      mode=output.phase, sink_mps=sink, sink_departure=departure)
+                                      mode=output.phase, sink_mps=sink, sink_departure=departure, d=d)
         if output is not None:
             ref = self._led_sample(output, nav.t, d.feedforward_lead_s)
             if output is not self._reference:
@@ -360,7 +360,7 @@ class TrackingController:
         self._reference = None
         bearing = math.atan2(target_xy[1] - y, target_xy[0] - x) if finite(x, y) else nav.heading_rad
         return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, bearing, mode="homing",
-                                  sink_mps=sink, sink_departure=departure)
+                                  sink_mps=sink, sink_departure=departure, d=d)
 
     def _sink_departure(self, t, sink_mps, tau_s):
         """The measured sink rate's fractional departure from its low-pass (time constant tau_s:
@@ -474,9 +474,9 @@ class TrackingController:
         return self._finish(t, sym, rate, "track", d)
 
     def steer_heading(self, t, z, heading, yaw_rate, heading_des, ff=0.0, mode="heading", sink_mps=None,
-                      sink_departure=0.0):
-        """Heading hold (baseline guidance, homing fallback); sink_mps and sink_departure as in track()."""
-        g, d = self.g, self.d
+                      sink_departure=0.0, d=None):
+        """Heading hold (baseline guidance, homing fallback); sink_mps, sink_departure and d as in track()."""
+        g, d = self.g, d or self.d
         if not finite(t, z, heading, yaw_rate, heading_des, ff):
             return self.hold("invalid_input")
         self.map.update(t, self.last.asym, yaw_rate)
