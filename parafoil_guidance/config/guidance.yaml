@@ -31,10 +31,12 @@ parafoil_guidance:
     time_margin_floor_turns: 4.0  # no energy margin on the last this-many 1 / k of the descent, where a surplus can no longer be spent
     reach_margin_sigmas: 1.0  # plans fly the measured airspeed less this many RMS of the range forecast's jumps between replans (core/range_forecast.py): a surplus seen once is spent, a deficit cannot be recovered; 0 = the measured airspeed
     reach_margin_max: 0.1  # that reach margin is at most this fraction of the airspeed
+    reach_margin_below_floor: false  # keep the reach margin below the energy floor (time_margin_floor_turns) too; false: it ends there, as the time margin does, since no replan below can spend the surplus it keeps and it would only land the vehicle long
     estimate_gust: true  # plan with the in-flight gust estimate, decaying over the plan, and the filter's airspeed
     keep_out_margin_radii: 0.2  # plans keep this far outside every keep-out zone, in min turn radii: the room for the tracking error of the flown path
     estimate_wind_bias: false  # plan with the in-flight estimate of the forecast error (the estimator's slow average), held constant over altitude
     shear_glide: true  # plan the final approach's glide in the known wind's gradient (a headwind that weakens towards the ground steepens it); false = the paper's sink
+    shear_glide_headings: true  # with shear_glide, a replan plans the glide above the final approach in the gradient too, at the heading the previous plan flies at each height (the new plan mostly flies it again); false = the still-air sink there
     wind_lag_lengths: 0.5  # the known wind is flown lagged over this many lengths V^2 / (2 g) of descent (V the identified airspeed): the drag time constant T = V / (2 g sin gamma) of a point mass is what a canopy's ground velocity takes to follow a change of wind, and the 6-DOF plant loses 0.4-0.55 T of ground per unit of wind step (tests/test_wind_lag.py); 0 = the paper's instant response
     # ScpSettings
     scp_max_iterations: 35  # SCP iteration cap (the paper: < 35)

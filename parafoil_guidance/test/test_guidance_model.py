@@ -1,4 +1,6 @@
 """Closed-form descent model against numerical quadrature (independent of the derivation)."""
+import math
+
 import numpy as np
 import pytest
 from parafoil_guidance.core import DescentModel, density_kgpm3
@@ -83,3 +85,37 @@ def test_shear_glide_without_gradient_is_the_closed_form():
     assert np.allclose(m.time_at_altitude_s(z), m0.time_at_altitude_s(z), atol=1e-12)
     t = np.linspace(3.0, float(m0.time_at_altitude_s(0.0)), 9)
     assert np.allclose(m.altitude_at_time_m(t), m0.altitude_at_time_m(t), atol=1e-9)
+
+
+def test_shear_glide_at_the_headings_of_a_path_matches_quadrature():
+    """Above the final approach a replan glides at the previous plan's heading at each height
+    (ShearGlide.headings): downwind at the top, a turn into the wind, into the wind below. In a
+    gradient everywhere the descent flattens downwind and steepens into the wind, by the factor at
+    the heading interpolated in altitude."""
+    from parafoil_common.core import WindProfile
+    from parafoil_guidance.core.model import G_MPS2, ShearGlide
+    wind = WindProfile(np.array([0.0, 800.0, 2000.0]), np.array([-3.0, -11.0, -11.0]), np.zeros(3))
+    gradient = -8.0 / 800.0                              # d(east wind)/dz, 1/s
+    # a path's (altitudes, headings) as a plan lists them: descending, heading pi (downwind) above
+    # 500 m, turning to 2 pi (= 0, into the wind) by 350 m: unwrapped, not wrapped to 0
+    zs = np.array([800.0, 500.0, 350.0, 0.0])
+    psis = np.array([math.pi, math.pi, 2.0 * math.pi, 2.0 * math.pi])
+    m0 = DescentModel(z0_m=800.0, airspeed0_mps=17.0, sink_rate0_mps=7.6)
+    m = DescentModel(z0_m=800.0, airspeed0_mps=17.0, sink_rate0_mps=7.6,
+                     shear=ShearGlide(wind, 0.0, 250.0, 0.0, (zs[::-1], psis[::-1])))
+
+    def heading(z):
+        return float(np.interp(z, zs[::-1], psis[::-1])) if z >= 250.0 else 0.0
+
+    def sink(z):
+        return m0.sink_rate_mps(z) / (1.0 + m0.airspeed_mps(z) * math.cos(heading(z)) * gradient / G_MPS2)
+
+    for z in (0.0, 200.0, 400.0, 600.0):
+        expected, _ = quad(lambda eta: 1.0 / sink(eta), z, 800.0, points=[250.0, 350.0, 500.0], epsabs=1e-10)
+        assert m.time_at_altitude_s(z) == pytest.approx(expected, abs=2e-4)
+    # downwind the glide flattens (later at 500 m than in still air), into the wind it steepens
+    assert m.time_at_altitude_s(500.0) > m0.time_at_altitude_s(500.0) + 0.1
+    assert m.time_at_altitude_s(0.0) - m.time_at_altitude_s(350.0) < \
+        m0.time_at_altitude_s(0.0) - m0.time_at_altitude_s(350.0) - 0.3
+    z = np.linspace(0.0, 800.0, 33)
+    assert np.allclose(m.altitude_at_time_m(m.time_at_altitude_s(z)), z, atol=1e-6)

@@ -108,3 +108,32 @@ def test_the_replan_period_is_stated_in_turns(speed, gain, turns):
     r.set_vehicle(VehicleScales(turn_gain_rps=gain, turn_bias_rps=0.0, turn_time_constant_s=0.5,
                                 speed_mps=speed, sink_rate_mps=3.0))
     assert r.derived()["replan_period_s"] == pytest.approx(turns / gain, rel=1e-12)
+
+
+@pytest.mark.parametrize("below_floor", [False, True])
+def test_the_reach_margin_ends_at_the_energy_floor(below_floor):
+    """The reach margin keeps a surplus for later replans to spend. Below the energy floor
+    (time_margin_floor_turns / k of time to go) no replan can spend it any more, so there the plans
+    fly the filtered airspeed, as the time margin ends there too; reach_margin_below_floor keeps it."""
+    k, v = 0.5, 6.8
+    scales = VehicleScales(turn_gain_rps=k, turn_bias_rps=0.0, turn_time_constant_s=0.25, speed_mps=v,
+                           sink_rate_mps=3.0, identified_at_s=-100.0)
+    r = Replanner(ReplanSettings(reach_margin_sigmas=1.0, target_heading_rad=0.0, min_replan_time_constants=0.5,
+                                 reach_margin_below_floor=below_floor))
+    r.set_vehicle(scales)
+    period, floor_s = r.derived()["replan_period_s"], r.derived()["time_margin_floor_s"]
+    dt, t, x, z = 0.05, 0.0, -200.0, 60.0
+    seen = []       # (time to go at the forecast sink, planned airspeed, filtered airspeed)
+    while z > 2.0:
+        sink = 3.0 if t < 0.5 * period else 3.18
+        go = r._time_to_go_s(z) if r.airspeed is not None else math.inf
+        plan = r.update(t, (x, 0.0, z), (v, 0.0, -sink), 0.0, WindProfile.calm())
+        if plan is not None:
+            seen.append((go, float(plan.airspeed[0]), r.airspeed, r.range_spread.rms))
+        t, x, z = t + dt, x + v * dt, z - sink * dt
+    above = [s for s in seen[1:] if s[0] > floor_s + dt]
+    below = [s for s in seen if s[0] < floor_s - dt]
+    assert above and below and all(s[3] > 0.0 for s in below)     # a spread was measured before the floor
+    assert all(s[1] == pytest.approx(s[2] * (1.0 - s[3]), rel=1e-6) for s in above)
+    for _, planned, filtered, rms in below:
+        assert planned == pytest.approx(filtered * (1.0 - rms) if below_floor else filtered, rel=1e-6)

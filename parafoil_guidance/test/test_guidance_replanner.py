@@ -243,3 +243,32 @@ def test_a_surplus_the_planning_bound_cannot_burn_is_planned_with_more_turn_auth
     assert rates.max() > 1.05 * d["max_turn_rate_rps"] and rates.max() <= 0.9 * k * (1 + 1e-6)
     final = np.asarray(p.t) >= p.t[-1] - d["final_approach_s"] + 1e-9          # (one turn rate per node)
     assert final.any() and rates[final].max() <= d["final_approach_turn_rate_rps"] * (1 + 1e-6)
+
+
+@pytest.mark.parametrize("headings", [True, False])
+def test_a_replan_glides_in_the_gradient_at_the_previous_plans_headings(headings):
+    """shear_glide_headings: every replan's problem carries the previous plan's (altitudes,
+    headings), for the glide in the gradient above the final approach (core/model.py ShearGlide);
+    the first plan has none to carry."""
+    k, v, sink = 0.115, 17.0, 7.7
+    r = Replanner(ReplanSettings(target_heading_rad=0.0, shear_glide_headings=headings))
+    r.set_vehicle(VehicleScales(turn_gain_rps=k, turn_bias_rps=0.0, turn_time_constant_s=0.8, speed_mps=v,
+                                sink_rate_mps=sink, identified_at_s=-100.0))
+    wind = WindProfile(np.array([0.0, 1000.0, 2000.0]), np.array([-2.0, -10.0, -10.0]), np.zeros(3))
+    problems, solve = [], r._solve
+    r._solve = lambda p: problems.append(p) or solve(p)
+    t, dt, x, z = 0.0, 0.1, -1500.0, 600.0
+    plans = []
+    while len(plans) < 3:
+        plan = r.update(t, (x, 0.0, z), (v - 6.0, 0.0, -sink), 0.0, wind)
+        if plan is not None:
+            plans.append(plan)
+        t, x, z = t + dt, x + (v - 6.0) * dt, z - sink * dt
+    firsts = [p for p in problems if p.t0_s == plans[0].t[0]]
+    assert firsts and all(p.glide_headings is None for p in firsts)
+    for before, after in zip(plans, plans[1:]):
+        for p in (p for p in problems if p.t0_s == after.t[0]):
+            if headings:
+                assert p.glide_headings[0] is before.z and p.glide_headings[1] is before.heading
+            else:
+                assert p.glide_headings is None

@@ -245,6 +245,21 @@ def test_invalid_weights_are_a_clear_error():
             Weights(**bad)
 
 
+def test_invalid_glide_headings_are_a_clear_error():
+    import dataclasses
+
+    from parafoil_guidance.core.problem import ProblemError
+    base = GuidanceProblem(x_m=-800.0, y_m=0.0, z_m=400.0, heading_rad=0.0, target_x_m=0.0, target_y_m=0.0,
+                           target_heading_rad=0.0, airspeed_mps=17.0, sink_rate_mps=7.6, max_turn_rate_rps=0.08,
+                           final_approach_turn_rate_rps=0.02)
+    for bad in ((np.zeros(3), np.zeros(2)), (np.zeros(1), np.zeros(1)), (np.array([1.0, np.nan]), np.zeros(2)),
+                (np.zeros((2, 2)), np.zeros((2, 2))), ("up", "down"), (None, None)):
+        with pytest.raises(ProblemError, match="glide_headings"):
+            dataclasses.replace(base, glide_headings=bad)
+    ok = dataclasses.replace(base, glide_headings=(np.array([400.0, 0.0]), np.array([0.0, 0.1])))
+    assert ScpGuidance().solve(ok).status
+
+
 def test_turn_acceleration_penalty_of_a_steady_turn_matches_its_closed_form():
     """w * integral ||u_ddot||^2 / v^2 dt = w * integral (psi_ddot^2 + psi_dot^4) dt: a steady turn at
     r that starts at the turn rate being flown costs w r^4 T (speed varies ~1 % here: 2 % tolerance)."""

@@ -17,8 +17,10 @@ that weakens towards the ground (a boundary-layer profile, so every landing into
 the glide by several per cent near the ground for a fast canopy: with 17 m/s airspeed and a
 0.03 1/s gradient, 5 %, which the 6-DOF plant flies (tests/test_shear_glide.py).
 Below the altitude where the plan's final approach starts the heading is the landing heading, so
-the factor is known there and t(z) is integrated numerically; above it the plan turns and the
-factor, linear in the heading, is left out.
+the factor is known there and t(z) is integrated numerically. Above it the plan turns, and the
+heading at each height is a decision of the plan; a replan takes the previous plan's heading at
+each height (`ShearGlide.headings`), which the new plan mostly flies again. Without one the factor
+is left out there.
 """
 import math
 from dataclasses import dataclass
@@ -57,18 +59,30 @@ def shear_denominator(air_velocity_mps, wind, z_m):
 @dataclass(frozen=True)
 class ShearGlide:
     """The wind gradient's effect on the glide below below_m, flying heading_rad (rad, ENU) down
-    to floor_m: the sink rate is multiplied by factor(z) = 1 / (1 + V_a . w'(z) / g)."""
+    to floor_m: the sink rate is multiplied by factor(z) = 1 / (1 + V_a . w'(z) / g). headings:
+    (altitudes ascending, headings unwrapped) of the path expected above below_m, whose glide then
+    follows the gradient too (interpolated in altitude, held beyond the ends); None: still air
+    there."""
 
     wind: object              # WindProfile (callable: z -> (..., 2) ENU m/s)
     heading_rad: float
     below_m: float
     floor_m: float
+    headings: tuple | None = None
+
+    @property
+    def top_m(self):
+        """The highest altitude the factor applies at (m)."""
+        return math.inf if self.headings is not None else self.below_m
 
     def factor(self, z_m, airspeed_mps):
         z = np.asarray(z_m, dtype=float)
-        e = np.array([math.cos(self.heading_rad), math.sin(self.heading_rad)])
-        va = np.asarray(airspeed_mps, dtype=float)[..., None] * e
-        return np.where(z < self.below_m, 1.0 / shear_denominator(va, self.wind, z), 1.0)
+        psi = np.full(z.shape, self.heading_rad)
+        if self.headings is not None:
+            psi = np.where(z < self.below_m, psi, np.interp(z, *self.headings))
+        va = np.asarray(airspeed_mps, dtype=float)[..., None] * np.stack([np.cos(psi), np.sin(psi)], axis=-1)
+        f = 1.0 / shear_denominator(va, self.wind, z)
+        return f if self.headings is not None else np.where(z < self.below_m, f, 1.0)
 
 
 @dataclass(frozen=True)
@@ -90,11 +104,11 @@ class DescentModel:
             raise ValueError("descent model: airspeed and sink rate must be positive")
         table = None
         sh = self.shear
-        if sh is not None and min(sh.below_m, self.z0_m) > sh.floor_m:
-            # time gained below `below` against the still-air glide (< 0 when steeper):
+        if sh is not None and min(sh.top_m, self.z0_m) > sh.floor_m:
+            # time gained below `top` against the still-air glide (< 0 when steeper):
             # gain(z) = integral_z^top (1/(r f) - 1/r) dz', midpoint rule on ~1 m steps (the
             # midpoints keep clear of the factor's step at `below`)
-            top = min(sh.below_m, self.z0_m)
+            top = min(sh.top_m, self.z0_m)
             z = np.linspace(sh.floor_m, top, int(np.clip(top - sh.floor_m, 50, 600)) + 1)
             zm = 0.5 * (z[1:] + z[:-1])
             seg = (1.0 / sh.factor(zm, self.airspeed_mps(zm)) - 1.0) / self._still_sink(zm) * np.diff(z)

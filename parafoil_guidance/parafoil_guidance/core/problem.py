@@ -148,6 +148,10 @@ class GuidanceProblem:
     # sink_rate_mps is then the still-air sink, and the plan's sink below the final approach's
     # start follows the known wind's gradient along target_heading_rad
     shear_glide: bool = True
+    # with shear_glide, the headings expected above the final approach: (altitudes m, headings rad)
+    # of a path (a replan's previous plan), so the glide there follows the gradient too; None: the
+    # still-air sink above the final approach (as the paper, which has no gradient at all)
+    glide_headings: tuple | None = None
 
     def __post_init__(self):
         def finite(name, value):
@@ -201,6 +205,14 @@ class GuidanceProblem:
             if not -MAX_TURN_RATE_RPS <= self.min_turn_rate_rps < self.max_turn_rate_rps:
                 raise ProblemError(f"min_turn_rate_rps must be in [-{MAX_TURN_RATE_RPS}, max_turn_rate_rps) (got "
                                    f"{self.min_turn_rate_rps})")
+        if self.glide_headings is not None:
+            try:
+                gz, gh = (np.asarray(a, dtype=float) for a in self.glide_headings)
+            except (TypeError, ValueError):
+                raise ProblemError("glide_headings must be (altitudes, headings)") from None
+            if gz.ndim != 1 or gz.shape != gh.shape or gz.size < 2 or not np.all(np.isfinite(gz)) \
+                    or not np.all(np.isfinite(gh)):
+                raise ProblemError("glide_headings must be two finite 1-D arrays of one length >= 2")
         if not isinstance(self.keep_out, tuple) or not all(isinstance(z, KeepOutZone) for z in self.keep_out):
             raise ProblemError("keep_out must be a tuple of KeepOutZone")
         if len(self.keep_out) > MAX_KEEP_OUT_ZONES:

@@ -98,6 +98,10 @@ class ReplanSettings:
                                               "surplus seen once is spent, a deficit cannot be recovered; 0 = "
                                               "the measured airspeed", 0.0, 10.0)
     reach_margin_max: float = setting(0.1, "that reach margin is at most this fraction of the airspeed", 0.0, 0.5)
+    reach_margin_below_floor: bool = setting(False, "keep the reach margin below the energy floor "
+                                                    "(time_margin_floor_turns) too; false: it ends there, as the "
+                                                    "time margin does, since no replan below can spend the "
+                                                    "surplus it keeps and it would only land the vehicle long")
     estimate_gust: bool = setting(True, "plan with the in-flight gust estimate, decaying over the plan, and the "
                                         "filter's airspeed")
     keep_out_margin_radii: float = setting(0.2, "plans keep this far outside every keep-out zone, in min turn "
@@ -106,6 +110,10 @@ class ReplanSettings:
                                               "estimator's slow average), held constant over altitude")
     shear_glide: bool = setting(True, "plan the final approach's glide in the known wind's gradient (a headwind "
                                       "that weakens towards the ground steepens it); false = the paper's sink")
+    shear_glide_headings: bool = setting(True, "with shear_glide, a replan plans the glide above the final approach "
+                                                "in the gradient too, at the heading the previous plan flies at "
+                                                "each height (the new plan mostly flies it again); false = the "
+                                                "still-air sink there")
     wind_lag_lengths: float = setting(0.5, "the known wind is flown lagged over this many lengths V^2 / (2 g) of "
                                            "descent (V the identified airspeed): the drag time constant "
                                            "T = V / (2 g sin gamma) of a point mass is what a canopy's ground "
@@ -435,6 +443,8 @@ class Replanner:
             fa_rate = max_rate
         self.range_spread.update(t, z, self.airspeed, t_go, 0.5 * d["replan_period_s"])
         self.reach_margin = min(self.s.reach_margin_sigmas * self.range_spread.rms, self.s.reach_margin_max)
+        if not self.s.reach_margin_below_floor and t_go <= d["time_margin_floor_s"]:
+            self.reach_margin = 0.0
         try:
             problem = GuidanceProblem(
                 x_m=x, y_m=y, z_m=z, heading_rad=float(heading), target_x_m=self.s.target_x_m,
@@ -449,6 +459,8 @@ class Replanner:
                 nodes=self.s.nodes, t0_s=float(t), final_approach_s=d["final_approach_s"],
                 final_approach_turn_rate_rps=fa_rate,
                 shear_glide=self.s.shear_glide,
+                glide_headings=(self.plan.z, self.plan.heading) if self.s.shear_glide_headings
+                and self.plan is not None else None,
                 keep_out=tuple(KeepOutZone(ko.x_m, ko.y_m, ko.radius_m + d["keep_out_margin_m"])
                                for ko in self.keep_out))
         except ProblemError as e:

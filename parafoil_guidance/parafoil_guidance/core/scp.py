@@ -119,18 +119,32 @@ class Plan(ReferenceTrajectory):
         return arr
 
 
+def _ascending_headings(glide_headings):
+    """(altitudes ascending, headings unwrapped along the path) for ShearGlide; None passes."""
+    if glide_headings is None:
+        return None
+    z, psi = (np.asarray(a, dtype=float) for a in glide_headings)
+    order = np.argsort(z, kind="stable")
+    return z[order], np.unwrap(psi)[order]
+
+
 class _Discretization:
     """Per-plan data: node times, speeds, wind integrals, quadrature for feasible propagation."""
 
     def __init__(self, problem: GuidanceProblem):
         p = problem
         self.model = DescentModel(p.z_m, p.airspeed_mps, p.sink_rate_mps, p.t0_s)
-        if p.shear_glide and p.target_heading_rad is not None and p.final_approach_s > 0:
-            # the final approach flies the landing heading: its glide in the wind gradient is known
-            t_fa = float(self.model.time_at_altitude_s(p.final_altitude_m)) - p.final_approach_s
-            below = float(self.model.altitude_at_time_m(max(t_fa, p.t0_s)))
+        final = p.target_heading_rad is not None and p.final_approach_s > 0
+        if p.shear_glide and (final or p.glide_headings is not None):
+            # the final approach flies the landing heading: its glide in the wind gradient is known;
+            # above it, at the headings expected there (glide_headings), when there are some
+            below, heading = p.final_altitude_m, 0.0
+            if final:
+                t_fa = float(self.model.time_at_altitude_s(p.final_altitude_m)) - p.final_approach_s
+                below, heading = float(self.model.altitude_at_time_m(max(t_fa, p.t0_s))), p.target_heading_rad
             self.model = DescentModel(p.z_m, p.airspeed_mps, p.sink_rate_mps, p.t0_s,
-                                      ShearGlide(p.wind, p.target_heading_rad, below, p.final_altitude_m))
+                                      ShearGlide(p.wind, heading, below, p.final_altitude_m,
+                                                 _ascending_headings(p.glide_headings)))
         self.t = self.model.time_grid(p.final_altitude_m, p.nodes)
         self.dt = np.diff(self.t)
         self.z = self.model.altitude_at_time_m(self.t)
