@@ -106,8 +106,9 @@ class DescentModel:
         sh = self.shear
         if sh is not None and min(sh.top_m, self.z0_m) > sh.floor_m:
             # time gained below `top` against the still-air glide (< 0 when steeper):
-            # gain(z) = integral_z^top (1/(r f) - 1/r) dz', midpoint rule on ~1 m steps (the
-            # midpoints keep clear of the factor's step at `below`)
+            # gain(z) = integral_z^top (1/(r f) - 1/r) dz', midpoint rule on 1 m steps, at most 600 of
+            # them (2 m on a 1200 m plan glided at its headings; the midpoints keep clear of the
+            # factor's step at `below`)
             top = min(sh.top_m, self.z0_m)
             z = np.linspace(sh.floor_m, top, int(np.clip(top - sh.floor_m, 50, 600)) + 1)
             zm = 0.5 * (z[1:] + z[:-1])
