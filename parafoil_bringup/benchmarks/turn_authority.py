@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""Miss against turn authority: one airframe flown with its asymmetric-brake coefficients scaled.
+
+A trade study of the kind a GNC engineer runs before choosing a canopy or a winch: how much of a
+campaign's miss the vehicle's turn authority sets. The campaign's vehicle (default: the heavy
+canopy of campaign_paper.yaml) is written to --out once per factor with its yaw and roll control
+derivatives (aero Cnda and Clda) multiplied by the factor, everything else unchanged, and flown
+over the same --runs seeds with the same defaults (the guidance and control settings follow the
+turn gain and time constant they identify in flight). Per factor: the identified turn gain k, the
+miss, and the touchdown split along / across the landing heading (along > 0 = long).
+Usage: python parafoil_bringup/benchmarks/turn_authority.py [--campaign FILE] [--factors 1 1.5 2 3]
+       [--runs 120] [--jobs 2] [--out DIR]
+Prints a table, last line JSON.
+"""
+import argparse
+import json
+import math
+import os
+from multiprocessing import Pool
+
+import numpy as np
+import yaml
+from parafoil_bringup.core.campaign import config_path, load_campaign, scenario
+from parafoil_bringup.core.closed_loop import known_wind, run, truth_wind
+from parafoil_common.core import landing_heading_rad
+from parafoil_sim.core.vehicle import read_vehicle_file
+
+DEFAULT_CAMPAIGN = "campaign_paper.yaml"
+
+
+def scaled_vehicle(base: dict, factor: float) -> dict:
+    """The vehicle dict with its asymmetric-brake control derivatives times factor."""
+    v = json.loads(json.dumps(base))      # a deep copy of plain YAML data
+    v["name"] = f"{base['name']}_authority_x{factor:g}"
+    v["aero"]["Cnda"] = factor * base["aero"]["Cnda"]
+    v["aero"]["Clda"] = factor * base["aero"]["Clda"]
+    return v
+
+
+def _one(job):
+    factor, path, camp, seed = job
+    scn = scenario(load_campaign(camp, overrides={"vehicle": path}), seed, "scp")
+    psi = landing_heading_rad(known_wind(scn, truth_wind(scn)))
+    r = run(scn)
+    x, y = r["touchdown_x_m"], r["touchdown_y_m"]
+    return (factor, r["miss_m"], x * math.cos(psi) + y * math.sin(psi), -x * math.sin(psi) + y * math.cos(psi),
+            r["heading_error_deg"], bool(r["flags"]), r["vehicle_scales"])
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="turn_authority", description=__doc__.splitlines()[0])
+    ap.add_argument("--campaign", default=config_path(DEFAULT_CAMPAIGN), help="campaign YAML (its vehicle is scaled)")
+    ap.add_argument("--factors", type=float, nargs="+", default=[1.0, 1.5, 2.0, 3.0])
+    ap.add_argument("--runs", type=int, default=120)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--out", default=os.path.join("runs", "turn_authority"), help="where the vehicle files go")
+    a = ap.parse_args(argv)
+    if not all(f > 0.0 and math.isfinite(f) for f in a.factors):
+        ap.error("--factors must be positive")
+    base = read_vehicle_file(load_campaign(a.campaign)["vehicle"])
+    os.makedirs(a.out, exist_ok=True)
+    jobs = []
+    for f in a.factors:
+        path = os.path.abspath(os.path.join(a.out, f"{base['name']}_authority_x{f:g}.yaml"))
+        with open(path, "w") as fh:
+            yaml.safe_dump(scaled_vehicle(base, f), fh)
+        jobs += [(f, path, a.campaign, s) for s in range(a.seed, a.seed + a.runs)]
+    with Pool(a.jobs) as pool:
+        res = pool.map(_one, jobs, chunksize=1)
+    out = {"campaign": os.path.basename(a.campaign), "vehicle": base["name"], "runs": a.runs, "factors": {}}
+    print(f"{base['name']}, {os.path.basename(a.campaign)}, {a.runs} runs per factor")
+    print("factor | identified k rad/s (median) | SCP median / p95 m | along mean +- std m | across mean +- std m "
+          "| heading median deg | flagged runs")
+    for f in a.factors:
+        rs = [r for r in res if r[0] == f]
+        m, al, ac, h = (np.array([r[i] for r in rs]) for i in (1, 2, 3, 4))
+        k = float(np.median([r[6][0] for r in rs if r[6]]))
+        row = {"identified_k_rps": k, "median_miss_m": float(np.median(m)), "p95_miss_m": float(np.percentile(m, 95)),
+               "along_mean_m": float(al.mean()), "along_std_m": float(al.std()), "across_mean_m": float(ac.mean()),
+               "across_std_m": float(ac.std()), "median_heading_error_deg": float(np.median(h)),
+               "flagged_runs": sum(r[5] for r in rs)}
+        out["factors"][f"{f:g}"] = row
+        print(f"x{f:g} | {k:.3f} | {row['median_miss_m']:.2f} / {row['p95_miss_m']:.2f} | {row['along_mean_m']:+.2f} "
+              f"+- {row['along_std_m']:.2f} | {row['across_mean_m']:+.2f} +- {row['across_std_m']:.2f} | "
+              f"{row['median_heading_error_deg']:.1f} | {row['flagged_runs']}")
+    print(json.dumps(out))
+
+
+if __name__ == "__main__":
+    main()
