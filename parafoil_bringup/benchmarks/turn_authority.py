@@ -7,7 +7,8 @@ canopy of campaign_paper.yaml) is written to --out once per factor with its yaw 
 derivatives (aero Cnda and Clda) multiplied by the factor, everything else unchanged, and flown
 over the same --runs seeds with the same defaults (the guidance and control settings follow the
 turn gain and time constant they identify in flight). Per factor: the identified turn gain k, the
-miss, and the touchdown split along / across the landing heading (along > 0 = long).
+miss, and the touchdown split along / across the landing heading (along > 0 = long); the same
+against k in DIR/turn_authority.png.
 Usage: python parafoil_bringup/benchmarks/turn_authority.py [--campaign FILE] [--factors 1 1.5 2 3]
        [--runs 120] [--jobs 2] [--out DIR]
 Prints a table, last line JSON.
@@ -35,6 +36,34 @@ def scaled_vehicle(base: dict, factor: float) -> dict:
     v["aero"]["Cnda"] = factor * base["aero"]["Cnda"]
     v["aero"]["Clda"] = factor * base["aero"]["Clda"]
     return v
+
+
+def plot(out, path_png):
+    """Miss and touchdown scatter against the identified turn gain, one point per factor."""
+    from parafoil_bringup.core import plots  # matplotlib with the Agg backend, as the campaign plots
+    plt = plots.plt
+    rows = list(out["factors"].items())
+    k = [r["identified_k_rps"] for _, r in rows]
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    ax[0].plot(k, [r["median_miss_m"] for _, r in rows], "o-", label="median")
+    ax[0].plot(k, [r["p95_miss_m"] for _, r in rows], "s--", label="p95")
+    ax[0].set_ylabel("SCP miss [m]")
+    ax[1].plot(k, [r["along_std_m"] for _, r in rows], "o-", label="along the landing heading")
+    ax[1].plot(k, [r["across_std_m"] for _, r in rows], "s--", label="across")
+    ax[1].set_ylabel("touchdown std [m]")
+    for a in ax:
+        for (f, r), kk in zip(rows, k):
+            a.annotate(f"x{f}", (kk, 0), textcoords="offset points", xytext=(0, 4), ha="center", fontsize=8,
+                       xycoords=("data", "axes fraction"))
+        a.set_xlabel("identified turn gain k [rad/s]")
+        a.set_ylim(bottom=0)
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    fig.suptitle(f"{out['vehicle']} with its asymmetric-brake derivatives scaled, {out['campaign']}, "
+                 f"{out['runs']} runs per factor")
+    fig.tight_layout()
+    fig.savefig(path_png, dpi=90)
+    plt.close(fig)
 
 
 def _one(job):
@@ -84,6 +113,7 @@ def main(argv=None):
         print(f"x{f:g} | {k:.3f} | {row['median_miss_m']:.2f} / {row['p95_miss_m']:.2f} | {row['along_mean_m']:+.2f} "
               f"+- {row['along_std_m']:.2f} | {row['across_mean_m']:+.2f} +- {row['across_std_m']:.2f} | "
               f"{row['median_heading_error_deg']:.1f} | {row['flagged_runs']}")
+    plot(out, os.path.join(a.out, "turn_authority.png"))
     print(json.dumps(out))
 
 
