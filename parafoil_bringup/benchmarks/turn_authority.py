@@ -21,10 +21,10 @@ from multiprocessing import Pool
 
 import numpy as np
 import yaml
-from parafoil_bringup.core.campaign import config_path, load_campaign, scenario
+from parafoil_bringup.core.campaign import CampaignError, config_path, load_campaign, scenario
 from parafoil_bringup.core.closed_loop import known_wind, run, truth_wind
 from parafoil_common.core import landing_heading_rad
-from parafoil_sim.core.vehicle import read_vehicle_file
+from parafoil_sim.core.vehicle import VehicleError, read_vehicle_file
 
 DEFAULT_CAMPAIGN = "campaign_paper.yaml"
 
@@ -87,7 +87,10 @@ def main(argv=None):
     a = ap.parse_args(argv)
     if not all(f > 0.0 and math.isfinite(f) for f in a.factors):
         ap.error("--factors must be positive")
-    base = read_vehicle_file(load_campaign(a.campaign)["vehicle"])
+    try:   # a bad campaign or vehicle file is one line and exit code 2, as for montecarlo
+        base = read_vehicle_file(load_campaign(a.campaign)["vehicle"])
+    except (CampaignError, VehicleError) as e:
+        ap.exit(2, f"turn_authority: {e}\n")
     os.makedirs(a.out, exist_ok=True)
     jobs = []
     for f in a.factors:
