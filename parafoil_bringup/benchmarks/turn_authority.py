@@ -14,6 +14,7 @@ Usage: python parafoil_bringup/benchmarks/turn_authority.py [--campaign FILE] [-
 Prints a table, last line JSON.
 """
 import argparse
+import copy
 import json
 import math
 import os
@@ -31,7 +32,7 @@ DEFAULT_CAMPAIGN = "campaign_paper.yaml"
 
 def scaled_vehicle(base: dict, factor: float) -> dict:
     """The vehicle dict with its asymmetric-brake control derivatives times factor."""
-    v = json.loads(json.dumps(base))      # a deep copy of plain YAML data
+    v = copy.deepcopy(base)
     v["name"] = f"{base['name']}_authority_x{factor:g}"
     v["aero"]["Cnda"] = factor * base["aero"]["Cnda"]
     v["aero"]["Clda"] = factor * base["aero"]["Clda"]
@@ -67,8 +68,8 @@ def plot(out, path_png):
 
 
 def _one(job):
-    factor, path, camp, seed = job
-    scn = scenario(load_campaign(camp, overrides={"vehicle": path}), seed, "scp")
+    factor, cfg, seed = job
+    scn = scenario(cfg, seed, "scp")
     psi = landing_heading_rad(known_wind(scn, truth_wind(scn)))
     r = run(scn)
     x, y = r["touchdown_x_m"], r["touchdown_y_m"]
@@ -94,10 +95,12 @@ def main(argv=None):
     os.makedirs(a.out, exist_ok=True)
     jobs = []
     for f in a.factors:
-        path = os.path.abspath(os.path.join(a.out, f"{base['name']}_authority_x{f:g}.yaml"))
+        v = scaled_vehicle(base, f)
+        path = os.path.abspath(os.path.join(a.out, f"{v['name']}.yaml"))
         with open(path, "w") as fh:
-            yaml.safe_dump(scaled_vehicle(base, f), fh)
-        jobs += [(f, path, a.campaign, s) for s in range(a.seed, a.seed + a.runs)]
+            yaml.safe_dump(v, fh)
+        cfg = load_campaign(a.campaign, overrides={"vehicle": path})   # read and checked once per factor
+        jobs += [(f, cfg, s) for s in range(a.seed, a.seed + a.runs)]
     with Pool(a.jobs) as pool:
         res = pool.map(_one, jobs, chunksize=1)
     out = {"campaign": os.path.basename(a.campaign), "vehicle": base["name"], "runs": a.runs, "factors": {}}
