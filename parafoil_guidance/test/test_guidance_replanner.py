@@ -99,8 +99,9 @@ def _surplus_ahead(release_radii):
     k, v, sink, z, h0 = 0.115, 17.0, 7.7, 300.0, 0.2
     scales = VehicleScales(turn_gain_rps=k, turn_bias_rps=0.0, turn_time_constant_s=0.8, speed_mps=v,
                            sink_rate_mps=sink, identified_at_s=-100.0)
+    # the 0.5 k bound in calm air too; the authority recovery off: the release alone is under test
     r = Replanner(ReplanSettings(target_heading_rad=0.0, final_approach_release_radii=release_radii,
-                                 authority_fraction_calm=0.5))    # the 0.5 k bound in calm air too
+                                 authority_fraction_calm=0.5, authority_fraction_recovery=None))
     r.set_vehicle(scales)
     vel = (v * math.cos(h0), v * math.sin(h0), -sink)
     for i in range(int(r.derived()["filter_tau_s"] / 0.1) + 1):

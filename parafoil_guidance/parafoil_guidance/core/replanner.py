@@ -59,10 +59,10 @@ class ReplanSettings:
                                                              "fraction of the identified turn gain before its final "
                                                              "approach, and flown if it misses by at least 1 m less; "
                                                              "NaN = never", none_as_nan=True, low=0.0, high=1.0)
-    recovery_radii: float = setting(0.5, "... the miss, in min turn radii (V / k), beyond which that is tried: a "
+    recovery_radii: float = setting(0.1, "... the miss, in min turn radii (V / k), beyond which that is tried: a "
                                          "surplus the planning bound cannot loop away misses by up to a turn "
-                                         "radius; below half of one the Snowflake's gust deficits would trade "
-                                         "its feedback room for little (docs/results.md)", 0.0, 100.0)
+                                         "radius, a gust's surplus met late by a fraction of one; the second "
+                                         "solve is kept only when it lands nearer (docs/results.md)", 0.0, 100.0)
     final_approach_replan_cap: bool = setting(False, "replans made inside the final approach keep its turn-rate "
                                                      "bound too (false: they steer with the full planning bound; "
                                                      "the plans before it made the vehicle line up)")
