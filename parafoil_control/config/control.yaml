@@ -18,6 +18,7 @@ parafoil_control:
     flare_time_constants: 3.3  # flare: the symmetric brake goes to flare_brake over the last this-many turn lags of the descent (the actuator and canopy response), the time to go taken at the measured sink rate (the identified one when the sample has none) [settable in flight]
     flare_ramp_fraction: 0.3  # the flare's brake ramps from the tracking brake to flare_brake as the height falls below the flare line (flare_time_constants x tau x the measured sink) by up to this fraction of the flare height at the identified sink: the sink is held near height / (3.3 tau), an exponential flare, and a brake that slows the sink eases off instead of toggling [settable in flight]
     flare_brake: 1.0  # flare symmetric brake [settable in flight]
+    flare_heading_hold: true  # in the flare the lateral loop holds the reference's heading (feedforward + heading feedback, no cross-track term): a turn begun in the flare's flare_time_constants lags is not finished before touchdown, and the canopy lands off the landing heading for the little cross-track error it would take out (docs/results.md, session 29); false = track to the ground [settable in flight]
     # ControlNodeSettings
     target_x_m: 0.0  # target east for homing (m, map) [settable in flight]
     target_y_m: 0.0  # target north for homing (m, map) [settable in flight]

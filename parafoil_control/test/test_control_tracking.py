@@ -227,3 +227,29 @@ def test_the_flare_holds_a_time_to_go_and_eases_instead_of_toggling():
     assert np.all(np.diff(brakes) >= -0.02), "the flare's brake stepped back"
     assert len(ratios) >= 10 and brakes[-1] == pytest.approx(c.g.flare_brake)   # 3 m/s is this canopy's least sink
     assert np.median(ratios) == pytest.approx(lag, rel=0.35)
+
+
+@pytest.mark.parametrize("hold", [True, False])
+def test_the_flare_holds_the_reference_heading_instead_of_taking_out_the_cross_track_error(hold):
+    """Closed form of the lateral law, C1: rate = ff + k_heading (psi_ref - psi) - k_cross cross, with
+    k_heading = heading_gain_tau / tau and k_cross = k_heading^2 / (4 zeta^2 V). A vehicle 5 m right of
+    the path and 2 deg left of its heading gets that rate above the flare line. Below it, with
+    flare_heading_hold, the cross-track term is gone: a turn begun there would not end before
+    touchdown, and the canopy would land off the landing heading."""
+    import math
+    v = VehicleScales(turn_gain_rps=0.12, turn_bias_rps=0.0, turn_time_constant_s=0.9, speed_mps=17.0,
+                      sink_rate_mps=7.5)
+    g = ControllerGains(flare_heading_hold=hold)
+    k_heading = g.heading_gain_tau / 0.9
+    k_cross = k_heading ** 2 / (4.0 * g.cross_track_damping ** 2 * 17.0)
+    ff, psi, cross = 0.01, math.radians(2.0), -5.0
+    ref = ReferenceSample(0.0, 0.0, 0.0, ff)
+    c = TrackingController(g, v)
+    flare_line = g.flare_time_constants * 0.9 * 7.5
+    above = c.track(0.0, 0.0, cross, flare_line + 10.0, psi, 0.0, ref, sink_mps=7.5)
+    assert above.mode == "track"
+    assert above.turn_rate_cmd_rps == pytest.approx(ff - k_heading * psi - k_cross * cross, rel=1e-12)
+    below = c.track(0.1, 0.0, cross, 0.5 * flare_line, psi, 0.0, ref, sink_mps=7.5)
+    assert below.mode == "flare"
+    expected = ff - k_heading * psi - (0.0 if hold else k_cross * cross)
+    assert below.turn_rate_cmd_rps == pytest.approx(expected, rel=1e-12)

@@ -81,6 +81,13 @@ class ControllerGains:
                                               "exponential flare, and a brake that slows the sink eases off instead "
                                               "of toggling", 0.01, 10.0, in_flight=True)
     flare_brake: float = setting(1.0, "flare symmetric brake", 0.0, 1.0, in_flight=True)
+    flare_heading_hold: bool = setting(True, "in the flare the lateral loop holds the reference's heading (feedforward "
+                                             "+ heading feedback, no cross-track term): a turn begun in the flare's "
+                                             "flare_time_constants lags is not finished before touchdown, and the "
+                                             "canopy lands off the landing heading for the little cross-track "
+                                             "error it would take out (docs/results.md, session 29); false = track "
+                                             "to the ground",
+                                       in_flight=True)
 
     def derive(self, v: VehicleScales) -> "DerivedGains":
         k_heading = self.heading_gain_tau / v.turn_time_constant_s
@@ -470,6 +477,8 @@ class TrackingController:
             self.i_along += along * dt
         f = self.flare_fraction(z, sink_mps, d)
         if f > 0.0:
+            if g.flare_heading_hold:
+                rate = ff + d.k_heading * wrap_pi(h_ref - heading)
             return self._finish(t, sym + (g.flare_brake - sym) * f, rate, "flare", d)
         return self._finish(t, sym, rate, "track", d)
 
