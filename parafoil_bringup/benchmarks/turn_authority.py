@@ -25,6 +25,7 @@ import yaml
 from parafoil_bringup.core.campaign import CampaignError, config_path, load_campaign, scenario
 from parafoil_bringup.core.closed_loop import known_wind, run, truth_wind
 from parafoil_common.core import landing_heading_rad
+from parafoil_control.core.tracking import path_errors
 from parafoil_sim.core.vehicle import VehicleError, read_vehicle_file
 
 DEFAULT_CAMPAIGN = "campaign_paper.yaml"
@@ -72,9 +73,8 @@ def _one(job):
     scn = scenario(cfg, seed, "scp")
     psi = landing_heading_rad(known_wind(scn, truth_wind(scn)))
     r = run(scn)
-    x, y = r["touchdown_x_m"], r["touchdown_y_m"]
-    return (factor, r["miss_m"], x * math.cos(psi) + y * math.sin(psi), -x * math.sin(psi) + y * math.cos(psi),
-            r["heading_error_deg"], bool(r["flags"]), r["vehicle_scales"])
+    along, across = path_errors(r["touchdown_x_m"], r["touchdown_y_m"], 0.0, 0.0, psi)   # the target at the origin
+    return factor, r["miss_m"], along, across, r["heading_error_deg"], bool(r["flags"]), r["vehicle_scales"]
 
 
 def main(argv=None):
