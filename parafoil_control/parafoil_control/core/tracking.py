@@ -468,17 +468,17 @@ class TrackingController:
         x_ref, y_ref, h_ref, ff = ref
         along, cross = path_errors(x, y, x_ref, y_ref, h_ref)
         cross = min(max(cross, -d.cross_sat_m), d.cross_sat_m)
-        # C1: right of the path (cross < 0) -> turn left (positive rate)
-        rate = ff + d.k_heading * wrap_pi(h_ref - heading) - d.k_cross * cross
+        f = self.flare_fraction(z, sink_mps, d)
+        # C1: right of the path (cross < 0) -> turn left (positive rate); in the flare, with
+        # flare_heading_hold, the reference's heading only
+        cross_term = 0.0 if f > 0.0 and g.flare_heading_hold else d.k_cross * cross
+        rate = ff + d.k_heading * wrap_pi(h_ref - heading) - cross_term
         # C2: ahead (along > 0) -> more symmetric brake; integral with clamping anti-windup
         sym_unsat = g.ds_trim + d.k_along * along + d.k_along_i * self.i_along + g.sink_damping * sink_departure
         sym = min(max(sym_unsat, 0.0), g.ds_max)
         if sym == sym_unsat or (sym_unsat > g.ds_max) != (along > 0):
             self.i_along += along * dt
-        f = self.flare_fraction(z, sink_mps, d)
         if f > 0.0:
-            if g.flare_heading_hold:
-                rate = ff + d.k_heading * wrap_pi(h_ref - heading)
             return self._finish(t, sym + (g.flare_brake - sym) * f, rate, "flare", d)
         return self._finish(t, sym, rate, "track", d)
 
