@@ -1,5 +1,6 @@
 """ReferenceTrajectory.sample: numpy.interp's result bit for bit (the second method), clamped."""
 import numpy as np
+import pytest
 from parafoil_common.core import ReferenceTrajectory
 
 
@@ -17,3 +18,17 @@ def test_sample_equals_numpy_interp_bit_for_bit():
             expected = (float(np.interp(tt, t, x)), float(np.interp(tt, t, y)), float(np.interp(tt, t, h)),
                         float(r[k]))
             assert tuple(ref.sample(q)) == expected
+
+
+def test_ground_velocity_is_the_slope_of_the_sampled_positions():
+    """Independent expectation: positions are linear between nodes, so the velocity inside a segment
+    is the finite difference of sample() across it; past either end, the nearest segment's."""
+    t = np.array([0.0, 2.0, 5.0])
+    ref = ReferenceTrajectory(t=t, x=np.array([0.0, 10.0, 10.0]), y=np.array([0.0, 4.0, 13.0]), z=np.zeros(3),
+                              heading=np.zeros(3), turn_rate=np.zeros(2), airspeed=np.zeros(3))
+    for tk in (0.5, 1.9, 2.5, 4.9):
+        a, b = ref.sample(tk - 0.1), ref.sample(tk + 0.1)
+        expected = ((b.x_m - a.x_m) / 0.2, (b.y_m - a.y_m) / 0.2)
+        assert ref.ground_velocity(tk) == pytest.approx(expected, rel=1e-9)
+    assert ref.ground_velocity(-3.0) == pytest.approx((5.0, 2.0))
+    assert ref.ground_velocity(9.0) == pytest.approx((0.0, 3.0))

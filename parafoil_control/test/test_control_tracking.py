@@ -253,3 +253,77 @@ def test_the_flare_holds_the_reference_heading_instead_of_taking_out_the_cross_t
     assert below.mode == "flare"
     expected = ff - k_heading * psi - (0.0 if hold else k_cross * cross)
     assert below.turn_rate_cmd_rps == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("n_gain", [0.0, 2.0])
+def test_the_terminal_law_is_proportional_navigation_on_the_zero_effort_miss(n_gain):
+    """Closed form of C1' (ControllerGains.terminal_nav_gain N): below N / k_heading s to go and above
+    the flare, rate = ff - N zem / (V T^2), zem = cross + (ground velocity - the reference's) across x T,
+    T the time to go at the measured sink floored at the flare's time to go. Above the window, in the
+    flare, without a velocity error, and with N = 0, the tracking law C1 as before."""
+    import math
+    v = VehicleScales(turn_gain_rps=0.12, turn_bias_rps=0.0, turn_time_constant_s=0.9, speed_mps=17.0,
+                      sink_rate_mps=7.5)
+    g = ControllerGains(terminal_nav_gain=n_gain)
+    c = TrackingController(g, v)
+    d = c.d
+    k_heading = g.heading_gain_tau / 0.9
+    k_cross = k_heading ** 2 / (4.0 * g.cross_track_damping ** 2 * 17.0)
+    assert d.terminal_time_s == pytest.approx(n_gain / k_heading)
+    h_ref = 0.3
+    ff, psi, cross = 0.01, h_ref + math.radians(2.0), -5.0
+    verr = (0.4, 1.1)                               # east, north (m/s)
+    across = -math.sin(h_ref) * verr[0] + math.cos(h_ref) * verr[1]
+    ref = ReferenceSample(-5.0 * math.sin(h_ref), 5.0 * math.cos(h_ref), h_ref, ff)   # the vehicle 5 m right
+    pd = ff + k_heading * (h_ref - psi) - k_cross * cross
+    t_window = 0.5 * (d.terminal_floor_s + d.terminal_time_s) if n_gain else 4.0
+    inside = c.track(0.0, 0.0, 0.0, 7.5 * t_window, psi, 0.0, ref, sink_mps=7.5, velocity_error=verr)
+    expected = ff - n_gain * (cross + across * t_window) / (17.0 * t_window ** 2) if n_gain else pd
+    assert inside.mode == "track" and inside.turn_rate_cmd_rps == pytest.approx(expected, rel=1e-9)
+    z_above = 7.5 * (max(d.terminal_time_s, d.terminal_floor_s) + 1.0)
+    above = c.track(0.1, 0.0, 0.0, z_above, psi, 0.0, ref, sink_mps=7.5, velocity_error=verr)
+    assert above.turn_rate_cmd_rps == pytest.approx(pd, rel=1e-9)
+    none = c.track(0.2, 0.0, 0.0, 7.5 * t_window, psi, 0.0, ref, sink_mps=7.5)
+    assert none.turn_rate_cmd_rps == pytest.approx(pd, rel=1e-9)
+    flare = c.track(0.3, 0.0, 0.0, 0.5 * 7.5 * d.flare_lag_s, psi, 0.0, ref, sink_mps=7.5, velocity_error=verr)
+    assert flare.mode == "flare" and flare.turn_rate_cmd_rps == pytest.approx(ff + k_heading * (h_ref - psi),
+                                                                             rel=1e-9)
+
+
+@pytest.mark.parametrize("n_gain", [2.0, 3.0])
+def test_the_terminal_law_takes_out_a_crosswind_the_reference_did_not_know_as_t_go_to_the_n(n_gain):
+    """Independent expectation: a lateral acceleration a = N zem / T^2 on zem = y + y' T gives
+    d zem / dt = -a T = -N zem / T, so zem(T) = zem(T0) (T / T0)^N (proportional navigation's closed
+    form for a plant without lag). A canopy that turns at the commanded rate flies a straight
+    reference into a 6 m/s headwind with a 1 m/s crosswind the reference does not know; from the
+    window's start to the flare its zero-effort miss shrinks by (T_flare / T0)^N."""
+    import math
+
+    import numpy as np
+    from parafoil_common.core import NavState, ReferenceTrajectory
+    V, w, vc, sink = 17.0, 6.0, 1.0, 7.5
+    scales = VehicleScales(turn_gain_rps=0.12, turn_bias_rps=0.0, turn_time_constant_s=0.9, speed_mps=V,
+                           sink_rate_mps=sink)
+    c = TrackingController(ControllerGains(terminal_nav_gain=n_gain), scales)
+    z0, dt = 90.0, 0.01
+    t = np.linspace(0.0, z0 / sink, 61)
+    ref = ReferenceTrajectory(t=t, x=(V - w) * t, y=0 * t, z=z0 - sink * t, heading=0 * t, turn_rate=np.zeros(60),
+                              airspeed=V + 0 * t)
+    x = y = psi = rate = 0.0
+    zem = {}
+    for k in range(int(z0 / sink / dt)):
+        tk, z = k * dt, z0 - sink * k * dt
+        vel = np.array([V * math.cos(psi) - w, V * math.sin(psi) + vc, -sink])
+        cmd = c.follow(NavState(tk, np.array([x, y, z]), vel, psi, rate), ref)
+        t_go = z / sink
+        if cmd.mode == "track" and t_go < c.d.terminal_time_s:
+            zem.setdefault("start", (t_go, y + vel[1] * t_go))
+        if cmd.mode == "flare":
+            zem["flare"] = (t_go, y + vel[1] * t_go)
+            break
+        rate = cmd.turn_rate_cmd_rps
+        psi += rate * dt
+        x, y = x + vel[0] * dt, y + vel[1] * dt
+    (t0, m0), (tf, mf) = zem["start"], zem["flare"]
+    assert abs(m0) > 3.0                     # the crosswind's drift over the window, before the law acts
+    assert mf / m0 == pytest.approx((tf / t0) ** n_gain, rel=0.03)

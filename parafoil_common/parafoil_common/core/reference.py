@@ -39,11 +39,7 @@ class ReferenceTrajectory:
         """Reference at time t (clamped to the trajectory). numpy.interp's formula in Python floats:
         the controller samples at every step, and numpy's per-call overhead on scalars was ~12 %
         of a closed-loop run."""
-        c = self.__dict__.get("_lists")
-        if c is None:
-            c = self.__dict__["_lists"] = (self.t.tolist(), self.x.tolist(), self.y.tolist(), self.heading.tolist(),
-                                           self.turn_rate.tolist())
-        ts, xs, ys, hs, rs = c
+        ts, xs, ys, hs, rs = self._lists()
         t = min(max(float(t_s), ts[0]), ts[-1])
         k = min(max(bisect_right(ts, t) - 1, 0), len(ts) - 2)
         if t >= ts[-1]:
@@ -51,6 +47,23 @@ class ReferenceTrajectory:
         dt = ts[k + 1] - ts[k]
         return ReferenceSample(_lerp(t, ts[k], dt, xs[k], xs[k + 1]), _lerp(t, ts[k], dt, ys[k], ys[k + 1]),
                                _lerp(t, ts[k], dt, hs[k], hs[k + 1]), rs[k])
+
+
+    def ground_velocity(self, t_s):
+        """(east, north) ground velocity (m/s) at time t: the slope of the segment holding t (positions are
+        linear between nodes), the first segment's before it, the last one's after the end."""
+        ts, xs, ys = self._lists()[:3]
+        k = min(max(bisect_right(ts, float(t_s)) - 1, 0), len(ts) - 2)
+        dt = ts[k + 1] - ts[k]
+        return (xs[k + 1] - xs[k]) / dt, (ys[k + 1] - ys[k]) / dt
+
+    def _lists(self):
+        """The node arrays as Python lists, made once: the controller samples at every step."""
+        c = self.__dict__.get("_lists_cache")
+        if c is None:
+            c = self.__dict__["_lists_cache"] = (self.t.tolist(), self.x.tolist(), self.y.tolist(),
+                                                 self.heading.tolist(), self.turn_rate.tolist())
+        return c
 
 
 @dataclass

@@ -88,6 +88,14 @@ class ControllerGains:
                                              "error it would take out (docs/results.md, session 29); false = track "
                                              "to the ground",
                                        in_flight=True)
+    terminal_nav_gain: float = setting(2.0, "N of the terminal law: over the last N / k_heading s before the flare "
+                                            "the lateral loop nulls the zero-effort miss against the reference, "
+                                            "cross + (ground velocity - the reference's) across x T_go, with the "
+                                            "proportional-navigation gain N / (V T_go^2). The heading term compares "
+                                            "headings, so a crosswind gust the plan did not know holds the canopy "
+                                            "off the path; the ground velocity shows it. At the window's start "
+                                            "the law's heading gain N / T_go is k_heading. 0 = off",
+                                       0.0, 10.0, in_flight=True)
 
     def derive(self, v: VehicleScales) -> "DerivedGains":
         k_heading = self.heading_gain_tau / v.turn_time_constant_s
@@ -100,7 +108,9 @@ class ControllerGains:
             v.turn_gain_rps, k_along=k_along, k_along_i=k_along * v.turn_gain_rps / self.along_integral_turns,
             flare_altitude_m=flare_altitude_m, flare_ramp_m=self.flare_ramp_fraction * flare_altitude_m,
             flare_lag_s=flare_lag_s, sink_filter_tau_s=self.sink_filter_time_constants * v.turn_time_constant_s,
-            feedforward_lead_s=self.feedforward_lead_lags * v.turn_time_constant_s)
+            feedforward_lead_s=self.feedforward_lead_lags * v.turn_time_constant_s,
+            terminal_time_s=self.terminal_nav_gain / k_heading if k_heading > 0.0 else 0.0,
+            terminal_floor_s=max(flare_lag_s, v.turn_time_constant_s), speed_mps=v.speed_mps)
 
 
 @dataclass(frozen=True)
@@ -118,13 +128,17 @@ class DerivedGains:
     flare_lag_s: float          # the flare line: this time to go at the measured sink (s)
     sink_filter_tau_s: float    # the sink damper's low-pass time constant (s)
     feedforward_lead_s: float   # the turn-rate feedforward is the reference's this much later (s)
+    terminal_time_s: float      # the terminal law flies below this time to go (s; 0 = never)
+    terminal_floor_s: float     # ... with its time to go floored here (s: the flare's, at least one turn lag)
+    speed_mps: float            # the identified airspeed, the terminal law's turn rate per lateral acceleration
 
     def describe(self) -> str:
         return (f"k_heading {self.k_heading:.3f} 1/s, k_cross {self.k_cross:.5f} rad/s/m, cross clip "
                 f"{self.cross_sat_m:.1f} m, feedback limit {self.max_turn_rate_rps:.3f} rad/s, k_along "
                 f"{self.k_along:.4f} 1/m, k_along_i {self.k_along_i:.5f} 1/m/s, flare {self.flare_altitude_m:.1f} m "
                 f"(time to go {self.flare_lag_s:.2f} s, ramp {self.flare_ramp_m:.1f} m), "
-                f"sink low-pass {self.sink_filter_tau_s:.2f} s, feedforward lead {self.feedforward_lead_s:.2f} s")
+                f"sink low-pass {self.sink_filter_tau_s:.2f} s, feedforward lead {self.feedforward_lead_s:.2f} s, "
+                f"terminal law below {self.terminal_time_s:.2f} s to go")
 
 
 @dataclass
@@ -363,11 +377,22 @@ class TrackingController:
             if c is not None and ref is not None and c[0] <= nav.t < c[1]:
                 ref = ref._replace(turn_rate_rps=ref.turn_rate_rps + c[2])
             return self.track(nav.t, x, y, z, nav.heading_rad, nav.yaw_rate_rps, ref, d,
-                              sink_mps=sink, sink_departure=departure)
+                              sink_mps=sink, sink_departure=departure,
+                              velocity_error=self._velocity_error(nav, output, z, sink, d))
         self._reference = None
         bearing = math.atan2(target_xy[1] - y, target_xy[0] - x) if finite(x, y) else nav.heading_rad
         return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, bearing, mode="homing",
                                   sink_mps=sink, sink_departure=departure, d=d)
+
+    @staticmethod
+    def _velocity_error(nav, output, z, sink_mps, d):
+        """Ground velocity minus the reference's at nav.t, (east, north) m/s: the terminal law's input,
+        made inside its window only (None elsewhere, or without a finite sample)."""
+        if not (d.terminal_time_s > 0.0 and finite(z, sink_mps, float(nav.velocity_mps[0]), float(nav.velocity_mps[1]))
+                and sink_mps > 0.0 and z < d.terminal_time_s * sink_mps):
+            return None
+        ve, vn = output.ground_velocity(nav.t)
+        return float(nav.velocity_mps[0]) - ve, float(nav.velocity_mps[1]) - vn
 
     def _sink_departure(self, t, sink_mps, tau_s):
         """The measured sink rate's fractional departure from its low-pass (time constant tau_s:
@@ -454,11 +479,13 @@ class TrackingController:
             return 0.0
         return min(max((line - z) / d.flare_ramp_m, 0.0), 1.0)
 
-    def track(self, t, x, y, z, heading, yaw_rate, ref, d=None, sink_mps=None, sink_departure=0.0):
+    def track(self, t, x, y, z, heading, yaw_rate, ref, d=None, sink_mps=None, sink_departure=0.0,
+              velocity_error=None):
         """ref: ReferenceSample (x, y, heading, turn-rate feedforward) at time t. Returns BrakeCommand.
         d: the gains the caller derived for this sample (derived once per sample); sink_mps: the
         measured sink rate (m/s, for the flare; None = the identified one); sink_departure: the sink
-        damper's input (_sink_departure)."""
+        damper's input (_sink_departure); velocity_error: ground velocity minus the reference's
+        (east, north, m/s), for the terminal law (None = the tracking law to the flare)."""
         g, d = self.g, d or self.d
         if not finite(t, x, y, z, heading, yaw_rate) or ref is None or not finite(*ref):
             return self.hold("invalid_input")
@@ -473,6 +500,13 @@ class TrackingController:
         # flare_heading_hold, the reference's heading only
         cross_term = 0.0 if f > 0.0 and g.flare_heading_hold else d.k_cross * cross
         rate = ff + d.k_heading * wrap_pi(h_ref - heading) - cross_term
+        t_go = z / sink_mps if f == 0.0 and velocity_error is not None and finite(sink_mps) and sink_mps > 0.0 \
+            else math.inf
+        if t_go < d.terminal_time_s and finite(*velocity_error):
+            # C1': the zero-effort miss across the reference (left > 0) and its proportional navigation
+            t_go = max(t_go, d.terminal_floor_s)
+            zem = cross + (-math.sin(h_ref) * velocity_error[0] + math.cos(h_ref) * velocity_error[1]) * t_go
+            rate = ff - g.terminal_nav_gain * zem / (d.speed_mps * t_go * t_go)
         # C2: ahead (along > 0) -> more symmetric brake; integral with clamping anti-windup
         sym_unsat = g.ds_trim + d.k_along * along + d.k_along_i * self.i_along + g.sink_damping * sink_departure
         sym = min(max(sym_unsat, 0.0), g.ds_max)
