@@ -32,3 +32,13 @@ def test_ground_velocity_is_the_slope_of_the_sampled_positions():
         assert ref.ground_velocity(tk) == pytest.approx(expected, rel=1e-9)
     assert ref.ground_velocity(-3.0) == pytest.approx((5.0, 2.0))
     assert ref.ground_velocity(9.0) == pytest.approx((0.0, 3.0))
+
+
+def test_ground_velocity_without_a_segment_is_nan_not_an_exception():
+    """A one-node reference or repeated stamps (a malformed message) has no velocity to give."""
+    one = ReferenceTrajectory(t=np.array([3.0]), x=np.array([1.0]), y=np.array([2.0]), z=np.zeros(1),
+                              heading=np.zeros(1), turn_rate=np.zeros(1), airspeed=np.zeros(1))
+    same = ReferenceTrajectory(t=np.array([3.0, 3.0]), x=np.array([1.0, 5.0]), y=np.zeros(2), z=np.zeros(2),
+                               heading=np.zeros(2), turn_rate=np.zeros(1), airspeed=np.zeros(2))
+    for ref in (one, same):
+        assert all(np.isnan(ref.ground_velocity(3.0)))

@@ -327,3 +327,21 @@ def test_the_terminal_law_takes_out_a_crosswind_the_reference_did_not_know_as_t_
     (t0, m0), (tf, mf) = zem["start"], zem["flare"]
     assert abs(m0) > 3.0                     # the crosswind's drift over the window, before the law acts
     assert mf / m0 == pytest.approx((tf / t0) ** n_gain, rel=0.03)
+
+
+def test_the_terminal_law_falls_back_to_the_tracking_law_on_a_reference_without_a_velocity():
+    """A one-node reference (a malformed message) inside the terminal window: the tracking law C1's
+    command, finite, never an exception or NaN."""
+    import numpy as np
+    from parafoil_common.core import NavState, ReferenceTrajectory
+    v = VehicleScales(turn_gain_rps=0.12, turn_bias_rps=0.0, turn_time_constant_s=0.9, speed_mps=17.0,
+                      sink_rate_mps=7.5)
+    one = ReferenceTrajectory(t=np.array([0.0]), x=np.array([0.0]), y=np.array([5.0]), z=np.zeros(1),
+                              heading=np.zeros(1), turn_rate=np.zeros(1), airspeed=np.zeros(1))
+    cmds = []
+    for n_gain in (2.0, 0.0):
+        c = TrackingController(ControllerGains(terminal_nav_gain=n_gain), v)
+        z = 7.5 * 0.5 * (c.d.terminal_time_s + c.d.terminal_floor_s) if n_gain else cmds[0][1]
+        cmds.append((c.follow(NavState(0.0, np.array([0.0, 0.0, z]), np.array([11.0, 1.0, -7.5]), 0.0, 0.0), one), z))
+    assert cmds[0][0].mode == "track" and np.isfinite(cmds[0][0].turn_rate_cmd_rps)
+    assert cmds[0][0].turn_rate_cmd_rps == pytest.approx(cmds[1][0].turn_rate_cmd_rps, rel=1e-12)

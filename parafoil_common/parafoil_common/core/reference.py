@@ -1,4 +1,5 @@
 """The reference trajectory a guidance hands to the controller (a plan, or one received over ROS)."""
+import math
 from bisect import bisect_right
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -51,10 +52,13 @@ class ReferenceTrajectory:
 
     def ground_velocity(self, t_s):
         """(east, north) ground velocity (m/s) at time t: the slope of the segment holding t (positions are
-        linear between nodes), the first segment's before it, the last one's after the end."""
+        linear between nodes), the first segment's before it, the last one's after the end; NaN without a
+        segment of positive duration (one node, repeated stamps: a malformed message)."""
         ts, xs, ys = self._lists()[:3]
         k = min(max(bisect_right(ts, float(t_s)) - 1, 0), len(ts) - 2)
-        dt = ts[k + 1] - ts[k]
+        dt = ts[k + 1] - ts[k] if k >= 0 else 0.0
+        if not dt > 0.0:
+            return math.nan, math.nan
         return (xs[k + 1] - xs[k]) / dt, (ys[k + 1] - ys[k]) / dt
 
     def _lists(self):
