@@ -49,7 +49,6 @@ class ReferenceTrajectory:
         return ReferenceSample(_lerp(t, ts[k], dt, xs[k], xs[k + 1]), _lerp(t, ts[k], dt, ys[k], ys[k + 1]),
                                _lerp(t, ts[k], dt, hs[k], hs[k + 1]), rs[k])
 
-
     def ground_velocity(self, t_s):
         """(east, north) ground velocity (m/s) at time t: the slope of the segment holding t (positions are
         linear between nodes), the first segment's before it, the last one's after the end; NaN without a
