@@ -378,19 +378,25 @@ class TrackingController:
                 ref = ref._replace(turn_rate_rps=ref.turn_rate_rps + c[2])
             return self.track(nav.t, x, y, z, nav.heading_rad, nav.yaw_rate_rps, ref, d,
                               sink_mps=sink, sink_departure=departure,
-                              velocity_error=self._velocity_error(nav, output, z, sink, d))
+                              velocity_error=self._velocity_error(nav, output)
+                              if self._terminal_time_to_go(z, sink, d) is not None else None)
         self._reference = None
         bearing = math.atan2(target_xy[1] - y, target_xy[0] - x) if finite(x, y) else nav.heading_rad
         return self.steer_heading(nav.t, z, nav.heading_rad, nav.yaw_rate_rps, bearing, mode="homing",
                                   sink_mps=sink, sink_departure=departure, d=d)
 
     @staticmethod
-    def _velocity_error(nav, output, z, sink_mps, d):
-        """Ground velocity minus the reference's at nav.t, (east, north) m/s: the terminal law's input,
-        made inside its window only (None elsewhere, or without a finite sample)."""
-        if not (d.terminal_time_s > 0.0 and finite(z, sink_mps, float(nav.velocity_mps[0]), float(nav.velocity_mps[1]))
-                and sink_mps > 0.0 and z < d.terminal_time_s * sink_mps):
+    def _terminal_time_to_go(z, sink_mps, d):
+        """The time to go at the measured sink (s) when it is inside the terminal law's window, else None."""
+        if not (d.terminal_time_s > 0.0 and finite(z, sink_mps) and sink_mps > 0.0):
             return None
+        t_go = z / sink_mps
+        return t_go if t_go < d.terminal_time_s else None
+
+    @staticmethod
+    def _velocity_error(nav, output):
+        """Ground velocity minus the reference's at nav.t, (east, north) m/s: the terminal law's input
+        (made inside its window only: the segment lookup is one more per sample)."""
         ve, vn = output.ground_velocity(nav.t)
         return float(nav.velocity_mps[0]) - ve, float(nav.velocity_mps[1]) - vn
 
@@ -500,9 +506,9 @@ class TrackingController:
         # flare_heading_hold, the reference's heading only
         cross_term = 0.0 if f > 0.0 and g.flare_heading_hold else d.k_cross * cross
         rate = ff + d.k_heading * wrap_pi(h_ref - heading) - cross_term
-        t_go = z / sink_mps if f == 0.0 and velocity_error is not None and finite(sink_mps) and sink_mps > 0.0 \
-            else math.inf
-        if t_go < d.terminal_time_s and finite(*velocity_error):
+        t_go = self._terminal_time_to_go(z, sink_mps, d) \
+            if f == 0.0 and velocity_error is not None and finite(*velocity_error) else None
+        if t_go is not None:
             # C1': the zero-effort miss across the reference (left > 0) and its proportional navigation
             t_go = max(t_go, d.terminal_floor_s)
             zem = cross + (-math.sin(h_ref) * velocity_error[0] + math.cos(h_ref) * velocity_error[1]) * t_go
