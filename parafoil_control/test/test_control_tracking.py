@@ -6,6 +6,8 @@ from parafoil_control.core import ControllerGains, TrackingController, mix_brake
 
 SNOWFLAKE_LIKE = VehicleScales(turn_gain_rps=0.48, turn_bias_rps=0.0, turn_time_constant_s=0.25, speed_mps=6.8,
                                sink_rate_mps=3.0)
+HEAVY_LIKE = VehicleScales(turn_gain_rps=0.12, turn_bias_rps=0.0, turn_time_constant_s=0.9, speed_mps=17.0,
+                           sink_rate_mps=7.5)
 REF0 = ReferenceSample(0.0, 0.0, 0.0, 0.0)
 
 
@@ -192,8 +194,7 @@ def test_the_flare_holds_a_time_to_go_and_eases_instead_of_toggling():
     without a usable sink flares at the identified height."""
     import numpy as np
     from parafoil_common.core import NavState, ReferenceTrajectory
-    v = VehicleScales(turn_gain_rps=0.12, turn_bias_rps=0.0, turn_time_constant_s=0.9, speed_mps=17.0,
-                      sink_rate_mps=7.5)
+    v = HEAVY_LIKE
     c = TrackingController(ControllerGains(), v)
     d = c.d
     lag = c.g.flare_time_constants * 0.9
@@ -237,8 +238,7 @@ def test_the_flare_holds_the_reference_heading_instead_of_taking_out_the_cross_t
     flare_heading_hold, the cross-track term is gone: a turn begun there would not end before
     touchdown, and the canopy would land off the landing heading."""
     import math
-    v = VehicleScales(turn_gain_rps=0.12, turn_bias_rps=0.0, turn_time_constant_s=0.9, speed_mps=17.0,
-                      sink_rate_mps=7.5)
+    v = HEAVY_LIKE
     g = ControllerGains(flare_heading_hold=hold)
     k_heading = g.heading_gain_tau / 0.9
     k_cross = k_heading ** 2 / (4.0 * g.cross_track_damping ** 2 * 17.0)
@@ -262,8 +262,7 @@ def test_the_terminal_law_is_proportional_navigation_on_the_zero_effort_miss(n_g
     T the time to go at the measured sink floored at the flare's time to go. Above the window, in the
     flare, without a velocity error, and with N = 0, the tracking law C1 as before."""
     import math
-    v = VehicleScales(turn_gain_rps=0.12, turn_bias_rps=0.0, turn_time_constant_s=0.9, speed_mps=17.0,
-                      sink_rate_mps=7.5)
+    v = HEAVY_LIKE
     g = ControllerGains(terminal_nav_gain=n_gain)
     c = TrackingController(g, v)
     d = c.d
@@ -334,8 +333,7 @@ def test_the_terminal_law_falls_back_to_the_tracking_law_on_a_reference_without_
     command, finite, never an exception or NaN."""
     import numpy as np
     from parafoil_common.core import NavState, ReferenceTrajectory
-    v = VehicleScales(turn_gain_rps=0.12, turn_bias_rps=0.0, turn_time_constant_s=0.9, speed_mps=17.0,
-                      sink_rate_mps=7.5)
+    v = HEAVY_LIKE
     one = ReferenceTrajectory(t=np.array([0.0]), x=np.array([0.0]), y=np.array([5.0]), z=np.zeros(1),
                               heading=np.zeros(1), turn_rate=np.zeros(1), airspeed=np.zeros(1))
     cmds = []
