@@ -17,9 +17,15 @@ future still unknown): the gap between it and the flown miss is the estimator's 
 
 The preview is a non-causal reference, not a guidance: the gap between its miss and the flown miss is what
 knowing the future gusts would be worth, and what no causal guidance can fully close.
+
+--known-above Z1,Z2,... (m): for each height, one more flight whose guidance knows the gusts of pass 1
+above it (the preview) and only the mean profile below, with the in-flight gust estimate on (above,
+it sees the preview's error only). It asks how late the gusts must be known for a target: the miss
+that stays when only the gusts of the last Z / sink seconds are unknown is what the guidance and
+control leave to those seconds, whatever the estimator.
 Usage: python parafoil_bringup/benchmarks/gust_preview.py [--runs 100] [--passes 2] [--campaign FILE]
-[--out DIR]. Prints a table, writes DIR/dispersion_cdf.png (landings and miss CDFs of the
-flown, current-gust and first preview runs), last line JSON.
+[--known-above Z1,Z2,...] [--out DIR]. Prints a table, writes DIR/dispersion_cdf.png (landings and miss
+CDFs of the flown, current-gust and first preview runs), last line JSON.
 """
 import argparse
 import json
@@ -48,6 +54,15 @@ def preview_profile(scn, record):
     top = max(float(mean.altitude_m[-1]), float(z[-1]) + 1.0)
     w_top = mean(top)
     return WindProfile(np.append(z, top), np.append(w[:, 0] + ge, w_top[0]), np.append(w[:, 1] + gn, w_top[1]))
+
+
+def known_above(preview: WindProfile, scn, z_m: float) -> WindProfile:
+    """The preview above z_m (m), the scenario's known mean profile below it: a guidance that knew
+    every gust met above z_m and none below."""
+    z = preview.altitude_m
+    mean = known_wind(scn, truth_wind(scn))(z)
+    keep = z >= z_m
+    return WindProfile(z, np.where(keep, preview.east_mps, mean[:, 0]), np.where(keep, preview.north_mps, mean[:, 1]))
 
 
 def gust_recorder(record):
@@ -113,10 +128,11 @@ def _row(res):
 
 
 def one(args):
-    path, seed, passes = args
+    """[current gust known, flown, preview 1..passes, known above each of heights]."""
+    path, seed, passes, heights = args
     cfg = load_campaign(path)
     res = current_gust_run(scenario(cfg, seed, "scp"))
-    out, wind = [_row(res)], None
+    out, wind, first = [_row(res)], None, None
     for k in range(passes + 1):
         scn = scenario(cfg, seed, "scp")
         if k > 0:
@@ -126,7 +142,22 @@ def one(args):
         out.append(_row(res))
         if k < passes:   # the next pass plans with the gusts this one met
             wind = preview_profile(scn, record)
+        first = wind if k == 0 else first
+    for z_m in heights:
+        scn = scenario(cfg, seed, "scp")
+        out.append(_row(run(scn, guidance_wind=known_above(first, scn, z_m))))
     return out
+
+
+def _heights(text):
+    """--known-above: comma-separated heights (m), each >= 0."""
+    try:
+        heights = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a comma-separated list of heights: {text!r}") from None
+    if not all(h >= 0.0 for h in heights):      # also NaN
+        raise argparse.ArgumentTypeError(f"heights must be >= 0 m: {text!r}")
+    return heights
 
 
 def main(argv=None):
@@ -136,35 +167,42 @@ def main(argv=None):
     ap.add_argument("--passes", type=int, default=2, help="preview passes after the flown pass")
     ap.add_argument("--campaign", default=None, help="campaign YAML (default: the built-in default)")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--known-above", type=_heights, default=[], metavar="Z1,Z2,...",
+                    help="heights (m): a flight each whose guidance knows the gusts above it only")
     ap.add_argument("--out", default="runs/gust_preview", help="directory for dispersion_cdf.png")
     a = ap.parse_args(argv)
     if a.passes < 1:
         ap.error("--passes must be >= 1")
     with Pool(a.jobs) as pool:
-        res = pool.map(one, [(a.campaign, s, a.passes) for s in range(a.seed, a.seed + a.runs)])
+        res = pool.map(one, [(a.campaign, s, a.passes, a.known_above) for s in range(a.seed, a.seed + a.runs)])
     out = {"runs": a.runs, "seed": a.seed}
     print(f"{a.runs} runs (seeds {a.seed}-{a.seed + a.runs - 1}), campaign {a.campaign or 'default'}")
+    # the innovation at the flown vehicle's identified airspeed and sink (VehicleScales.as_list order)
+    scales = np.array([r[1]["vehicle_scales"] for r in res if r[1]["vehicle_scales"]])
+    air, sink = (float(np.median(scales[:, 3])), float(np.median(scales[:, 4]))) if scales.size else (
+        SNOWFLAKE_AIRSPEED_MPS, SNOWFLAKE_SINK_MPS)
     print("run | miss median / p95 / max | heading median | flagged runs")
     by_run = {}
-    for k in range(a.passes + 2):
+    names = ["current_gust_known", "flown"] + [f"preview{k}" for k in range(1, a.passes + 1)] + [
+        f"known_above_{z:g}m" for z in a.known_above]
+    for k, name in enumerate(names):
         miss = np.array([r[k]["miss_m"] for r in res])
         head = np.array([r[k]["heading_error_deg"] for r in res])
-        name = "current_gust_known" if k == 0 else "flown" if k == 1 else f"preview{k - 1}"
         by_run[name] = [r[k] for r in res]
         out[name] = {"median_miss_m": float(np.median(miss)), "p95_miss_m": float(np.percentile(miss, 95)),
                      "max_miss_m": float(miss.max()), "median_heading_error_deg": float(np.median(head)),
                      "flagged": int(sum(1 for r in res if r[k]["flags"]))}
         o = out[name]
-        print(f"{name:18s} | {o['median_miss_m']:5.1f} / {o['p95_miss_m']:5.1f} / {o['max_miss_m']:6.1f} m | "
-              f"{o['median_heading_error_deg']:4.1f} deg | {o['flagged']}")
+        unknown = ""
+        if k >= a.passes + 2:     # a known-above flight: the seconds of descent whose gusts it did not know
+            o["unknown_last_s"] = a.known_above[k - a.passes - 2] / sink
+            unknown = f" | the last {o['unknown_last_s']:.1f} s of gusts unknown"
+        print(f"{name:20s} | {o['median_miss_m']:5.1f} / {o['p95_miss_m']:5.1f} / {o['max_miss_m']:6.1f} m | "
+              f"{o['median_heading_error_deg']:4.1f} deg | {o['flagged']}{unknown}")
     os.makedirs(a.out, exist_ok=True)
     campaign_plots({"flown": by_run["flown"], "current gust known": by_run["current_gust_known"],
                     "gust preview": by_run["preview1"]}, a.out, trajectories=False)
     print(f"plot: {os.path.join(a.out, 'dispersion_cdf.png')}")
-    # the innovation at the flown vehicle's identified airspeed and sink (VehicleScales.as_list order)
-    scales = np.array([r[1]["vehicle_scales"] for r in res if r[1]["vehicle_scales"]])
-    air, sink = (float(np.median(scales[:, 3])), float(np.median(scales[:, 4]))) if scales.size else (
-        SNOWFLAKE_AIRSPEED_MPS, SNOWFLAKE_SINK_MPS)
     for last_s in (4.0, 8.0, 12.0):
         along, across, med = unpredictable_displacement(last_s=last_s, start_m=max(100.0, sink * last_s + 20.0),
                                                         sink_mps=sink, airspeed_mps=air)
