@@ -24,8 +24,7 @@ import numpy as np
 import yaml
 from parafoil_bringup.core.campaign import CampaignError, config_path, load_campaign, scenario
 from parafoil_bringup.core.closed_loop import known_wind, run, truth_wind
-from parafoil_common.core import landing_heading_rad
-from parafoil_control.core.tracking import path_errors
+from parafoil_common.core import landing_heading_rad, path_errors
 from parafoil_sim.core.vehicle import VehicleError, read_vehicle_file
 
 DEFAULT_CAMPAIGN = "campaign_paper.yaml"

@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from parafoil_common.core import HeadingCommand, NavFilter, NavState, wrap_pi
+from parafoil_common.core import HeadingCommand, NavFilter, NavState, path_errors, wrap_pi
 from parafoil_common.core.settings import setting
 from parafoil_common.core.vehicle_scales import VehicleScales
 
@@ -161,13 +161,6 @@ def mix_brakes(sym, asym):
     elif hi > 1.0:
         left, right = left - (hi - 1.0), right - (hi - 1.0)
     return min(max(left, 0.0), 1.0), min(max(right, 0.0), 1.0)
-
-
-def path_errors(x, y, x_ref, y_ref, heading_ref):
-    """(along, cross): along > 0 = ahead of the reference point, cross > 0 = left of the path."""
-    dx, dy = x - x_ref, y - y_ref
-    c, s = math.cos(heading_ref), math.sin(heading_ref)
-    return dx * c + dy * s, -dx * s + dy * c
 
 
 class TurnRateMap:
