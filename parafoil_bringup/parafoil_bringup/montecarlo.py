@@ -26,8 +26,8 @@ from .core.run_log import CAMPAIGN_FILE, RUNS_FILE, RunLog, campaign_key, read_r
 
 KEEP_TRAJECTORIES = 5   # per guidance, for the trajectory plot (the rest would only cost disk)
 RUN_KEYS = ("seed", "guidance", "miss_m", "heading_error_deg", "touchdown_vertical_mps", "touchdown_horizontal_mps",
-            "touchdown_x_m", "touchdown_y_m", "flight_time_s", "wall_time_s", "scp_iterations_max",
-            "solve_time_ms_median", "replans", "flags")
+            "touchdown_x_m", "touchdown_y_m", "touchdown_along_m", "touchdown_across_m", "flight_time_s", "wall_time_s",
+            "scp_iterations_max", "solve_time_ms_median", "replans", "flags")
 FIGURES = ("median_miss_m", "p95_miss_m", "max_miss_m", "median_heading_error_deg")
 
 
@@ -42,7 +42,8 @@ def failed_run(job, reason):
     cfg, seed, guidance, keep, key = job
     return {"seed": seed, "guidance": guidance, "miss_m": float("nan"), "heading_error_deg": float("nan"),
             "touchdown_vertical_mps": float("nan"), "touchdown_horizontal_mps": float("nan"),
-            "touchdown_x_m": float("nan"), "touchdown_y_m": float("nan"), "flight_time_s": 0.0,
+            "touchdown_x_m": float("nan"), "touchdown_y_m": float("nan"), "touchdown_along_m": float("nan"),
+            "touchdown_across_m": float("nan"), "flight_time_s": 0.0,
             "wall_time_s": 0.0, "scp_iterations_max": 0, "solve_time_ms_median": 0.0, "replans": 0,
             "flags": [reason], "campaign_key": key}
 
@@ -113,7 +114,9 @@ def summarize(out_dir, wall_time_s=None):
         if s["crashed_runs"] == meta["runs"]:
             print(f"montecarlo: {g}: every run raised (see flags in {out_dir}/{g}/summary.json)", file=sys.stderr)
         print(f"montecarlo: {g}: median miss (CEP50) {s['median_miss_m']:.1f} m, p95 {s['p95_miss_m']:.1f} m, max "
-              f"{s['max_miss_m']:.1f} m, median heading error {s['median_heading_error_deg']:.1f} deg, flagged "
+              f"{s['max_miss_m']:.1f} m, median heading error {s['median_heading_error_deg']:.1f} deg, along "
+              f"{s.get('mean_along_m', nan):+.1f} +- {s.get('std_along_m', nan):.1f} m, across "
+              f"{s.get('mean_across_m', nan):+.1f} +- {s.get('std_across_m', nan):.1f} m, flagged "
               f"{s['runs_with_flags']}, crashed {s['crashed_runs']}, missing {s['missing_runs']}", file=sys.stderr)
     flat = {} if wall_time_s is None else {"wall_time_s": round(wall_time_s, 1)}
     for g in guidances:

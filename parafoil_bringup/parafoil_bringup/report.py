@@ -60,8 +60,8 @@ def analyse(dec):
                "guidance_restarts_at_s": restarts}
     if dec["/parafoil/touchdown"]:
         td = diagnostic_values(dec["/parafoil/touchdown"][-1][1])
-        for k in ("miss_m", "heading_error_deg", "touchdown_vertical_mps", "touchdown_horizontal_mps", "x_m", "y_m",
-                  "t_s"):
+        for k in ("miss_m", "heading_error_deg", "touchdown_vertical_mps", "touchdown_horizontal_mps",
+                  "touchdown_along_m", "touchdown_across_m", "x_m", "y_m", "t_s"):
             if k in td:
                 summary[k] = td[k]
         summary["touchdown"] = dec["/parafoil/touchdown"][-1][1].status[0].message

@@ -3,6 +3,7 @@ import math
 import os
 import re
 
+import numpy as np
 import pytest
 import yaml
 from parafoil_bringup.core.bag import BagError, message_definition, read_bag
@@ -175,3 +176,20 @@ def test_a_campaign_whose_runs_all_raise_still_writes_its_summary(tmp_path, monk
     summary = json.load(open(tmp_path / "summary.json"))
     assert [r["flags"] for r in summary["runs"]] == [["exception: RuntimeError: plant exploded"]] * 3
     assert json.loads(capsys.readouterr().out.strip().splitlines()[-1])["em_crashed_runs"] == 3
+
+
+def test_campaign_statistics_report_the_range_and_cross_range_dispersion():
+    from parafoil_bringup.core.campaign import statistics
+    along, across = [3.0, -7.0, 12.0, 0.5], [-1.0, 2.0, 4.0, -0.25]
+    runs = [{"miss_m": math.hypot(a, c), "heading_error_deg": 1.0, "touchdown_x_m": a, "touchdown_y_m": c,
+             "touchdown_vertical_mps": 5.0, "touchdown_horizontal_mps": 10.0, "touchdown_along_m": a,
+             "touchdown_across_m": c, "flags": [], "scp_iterations_max": 3, "solve_time_ms_median": 1.0}
+            for a, c in zip(along, across)]
+    old = dict(runs[0])     # a run logged before the split was recorded counts in the miss, not in the split
+    del old["touchdown_along_m"], old["touchdown_across_m"]
+    st = statistics(runs + [old])
+    assert st["runs"] == 5
+    assert st["mean_along_m"] == pytest.approx(sum(along) / 4)
+    assert st["std_along_m"] == pytest.approx(float(np.std(along)))
+    assert st["mean_across_m"] == pytest.approx(sum(across) / 4)
+    assert st["std_across_m"] == pytest.approx(float(np.std(across)))

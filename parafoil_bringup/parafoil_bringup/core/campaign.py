@@ -250,6 +250,18 @@ def _within_reach(cfg, scn, bearing, dist):
     return lo + (dist - lo) * (top - lo) / (hi - lo) if hi > lo else lo
 
 
+def _range_dispersion(runs):
+    """Mean and std of the touchdown along (+ = long) and across (+ = left of) the landing heading:
+    range and cross-range dispersion. Runs logged before the split was recorded are left out."""
+    out = {}
+    for axis in ("along", "across"):
+        v = np.array([r[f"touchdown_{axis}_m"] for r in runs if f"touchdown_{axis}_m" in r], dtype=float)
+        v = v[np.isfinite(v)]
+        out[f"mean_{axis}_m"] = float(v.mean()) if v.size else float("nan")
+        out[f"std_{axis}_m"] = float(v.std()) if v.size else float("nan")
+    return out
+
+
 def statistics(runs):
     miss = np.array([r["miss_m"] for r in runs], dtype=float)
     head = np.array([r["heading_error_deg"] for r in runs], dtype=float)
@@ -266,6 +278,7 @@ def statistics(runs):
         "max_miss_m": float(miss.max()),
         "mean_miss_m": float(miss.mean()),
         "mean_point_of_impact_m": centre.tolist(),
+        **_range_dispersion(runs),
         "median_heading_error_deg": float(np.median(head)),
         "p95_heading_error_deg": float(np.percentile(head, 95)),
         "median_touchdown_vertical_mps": float(np.median([r["touchdown_vertical_mps"] for r in runs])),

@@ -32,8 +32,8 @@ SCHEMAS = {
     },
     "parafoil/touchdown": {
         "t_s": float, "x_m": float, "y_m": float, "miss_m": float, "heading_error_deg": float,
-        "touchdown_vertical_mps": float, "touchdown_horizontal_mps": float, "held_steps": int, "nav_dropped": int,
-        "seed": int,
+        "touchdown_vertical_mps": float, "touchdown_horizontal_mps": float, "touchdown_along_m": float,
+        "touchdown_across_m": float, "held_steps": int, "nav_dropped": int, "seed": int,
     },
 }
 
