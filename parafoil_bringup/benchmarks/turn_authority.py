@@ -23,8 +23,7 @@ from multiprocessing import Pool
 import numpy as np
 import yaml
 from parafoil_bringup.core.campaign import CampaignError, config_path, load_campaign, scenario
-from parafoil_bringup.core.closed_loop import known_wind, run, truth_wind
-from parafoil_common.core import landing_heading_rad, path_errors
+from parafoil_bringup.core.closed_loop import run
 from parafoil_sim.core.vehicle import VehicleError, read_vehicle_file
 
 DEFAULT_CAMPAIGN = "campaign_paper.yaml"
@@ -69,11 +68,9 @@ def plot(out, path_png):
 
 def _one(job):
     factor, cfg, seed = job
-    scn = scenario(cfg, seed, "scp")
-    psi = landing_heading_rad(known_wind(scn, truth_wind(scn)))
-    r = run(scn)
-    along, across = path_errors(r["touchdown_x_m"], r["touchdown_y_m"], 0.0, 0.0, psi)   # the target at the origin
-    return factor, r["miss_m"], along, across, r["heading_error_deg"], bool(r["flags"]), r["vehicle_scales"]
+    r = run(scenario(cfg, seed, "scp"))
+    return (factor, r["miss_m"], r["touchdown_along_m"], r["touchdown_across_m"], r["heading_error_deg"],
+            bool(r["flags"]), r["vehicle_scales"])
 
 
 def main(argv=None):
