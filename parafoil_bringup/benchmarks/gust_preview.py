@@ -124,7 +124,7 @@ def unpredictable_displacement(seeds=1000, last_s=8.0, start_m=100.0, sink_mps=S
 def _row(res):
     """What the tables and plots need of a run (no trajectory: keeps the pool's results small)."""
     return {k: res[k] for k in ("miss_m", "heading_error_deg", "flags", "touchdown_x_m", "touchdown_y_m",
-                                "vehicle_scales")}
+                                "touchdown_along_m", "touchdown_across_m", "vehicle_scales")}
 
 
 def one(args):
@@ -147,6 +147,33 @@ def one(args):
         scn = scenario(cfg, seed, "scp")
         out.append(_row(run(scn, guidance_wind=known_above(first, scn, z_m))))
     return out
+
+
+def known_above_plot(out, heights, path_png, campaign):
+    """Miss (median, p95) and touchdown std against the seconds of gusts left unknown, with the
+    flown and the full-preview runs as the two ends."""
+    from parafoil_bringup.core.plots import plt
+    rows = [out[f"known_above_{z:g}m"] for z in heights]
+    t = [r["unknown_last_s"] for r in rows]
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    ax[0].plot(t, [r["median_miss_m"] for r in rows], "o-", label="median")
+    ax[0].plot(t, [r["p95_miss_m"] for r in rows], "s--", label="p95")
+    for name, style in (("flown", ":"), ("current_gust_known", "-.")):
+        ax[0].axhline(out[name]["median_miss_m"], ls=style, color="grey", lw=1,
+                      label=f"{name.replace('_', ' ')}, median")
+    ax[0].set_ylabel("SCP miss [m]")
+    ax[1].plot(t, [r["std_along_m"] for r in rows], "o-", label="along the landing heading")
+    ax[1].plot(t, [r["std_across_m"] for r in rows], "s--", label="across")
+    ax[1].set_ylabel("touchdown std [m]")
+    for a in ax:
+        a.set_xlabel("last seconds of descent whose gusts the guidance did not know")
+        a.set_ylim(bottom=0)
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    fig.suptitle(f"gusts known above a height only, {os.path.basename(campaign or 'default')}, {out['runs']} runs")
+    fig.tight_layout()
+    fig.savefig(path_png, dpi=90)
+    plt.close(fig)
 
 
 def _heights(text):
@@ -181,7 +208,7 @@ def main(argv=None):
     scales = np.array([r[1]["vehicle_scales"] for r in res if r[1]["vehicle_scales"]])
     air, sink = (float(np.median(scales[:, 3])), float(np.median(scales[:, 4]))) if scales.size else (
         SNOWFLAKE_AIRSPEED_MPS, SNOWFLAKE_SINK_MPS)
-    print("run | miss median / p95 / max | heading median | flagged runs")
+    print("run | miss median / p95 / max | touchdown std along / across | heading median | flagged runs")
     by_run = {}
     names = ["current_gust_known", "flown"] + [f"preview{k}" for k in range(1, a.passes + 1)] + [
         f"known_above_{z:g}m" for z in a.known_above]
@@ -191,18 +218,24 @@ def main(argv=None):
         by_run[name] = [r[k] for r in res]
         out[name] = {"median_miss_m": float(np.median(miss)), "p95_miss_m": float(np.percentile(miss, 95)),
                      "max_miss_m": float(miss.max()), "median_heading_error_deg": float(np.median(head)),
-                     "flagged": int(sum(1 for r in res if r[k]["flags"]))}
+                     "flagged": int(sum(1 for r in res if r[k]["flags"])),
+                     "std_along_m": float(np.std([r[k]["touchdown_along_m"] for r in res])),
+                     "std_across_m": float(np.std([r[k]["touchdown_across_m"] for r in res]))}
         o = out[name]
         unknown = ""
         if k >= a.passes + 2:     # a known-above flight: the seconds of descent whose gusts it did not know
             o["unknown_last_s"] = a.known_above[k - a.passes - 2] / sink
             unknown = f" | the last {o['unknown_last_s']:.1f} s of gusts unknown"
         print(f"{name:20s} | {o['median_miss_m']:5.1f} / {o['p95_miss_m']:5.1f} / {o['max_miss_m']:6.1f} m | "
-              f"{o['median_heading_error_deg']:4.1f} deg | {o['flagged']}{unknown}")
+              f"{o['std_along_m']:5.1f} / {o['std_across_m']:4.1f} m | {o['median_heading_error_deg']:4.1f} deg | "
+              f"{o['flagged']}{unknown}")
     os.makedirs(a.out, exist_ok=True)
     campaign_plots({"flown": by_run["flown"], "current gust known": by_run["current_gust_known"],
                     "gust preview": by_run["preview1"]}, a.out, trajectories=False)
     print(f"plot: {os.path.join(a.out, 'dispersion_cdf.png')}")
+    if a.known_above:
+        known_above_plot(out, a.known_above, os.path.join(a.out, "known_above.png"), a.campaign)
+        print(f"plot: {os.path.join(a.out, 'known_above.png')}")
     for last_s in (4.0, 8.0, 12.0):
         along, across, med = unpredictable_displacement(last_s=last_s, start_m=max(100.0, sink * last_s + 20.0),
                                                         sink_mps=sink, airspeed_mps=air)
