@@ -13,6 +13,7 @@ printed is the figures as JSON.
 """
 import argparse
 import json
+import math
 import os
 import signal
 import sys
@@ -28,7 +29,7 @@ KEEP_TRAJECTORIES = 5   # per guidance, for the trajectory plot (the rest would 
 RUN_KEYS = ("seed", "guidance", "miss_m", "heading_error_deg", "touchdown_vertical_mps", "touchdown_horizontal_mps",
             "touchdown_x_m", "touchdown_y_m", "touchdown_along_m", "touchdown_across_m", "flight_time_s", "wall_time_s",
             "scp_iterations_max", "solve_time_ms_median", "replans", "flags")
-FIGURES = ("median_miss_m", "p95_miss_m", "max_miss_m", "median_heading_error_deg")
+FIGURES = ("median_miss_m", "p95_miss_m", "max_miss_m", "median_heading_error_deg", "std_along_m", "std_across_m")
 
 
 def campaign_jobs(cfg, guidance, seeds, keep_trajectories=0):
@@ -113,10 +114,11 @@ def summarize(out_dir, wall_time_s=None):
         s = dict.fromkeys(FIGURES, nan) | {"runs_with_flags": 0} | stats[g]
         if s["crashed_runs"] == meta["runs"]:
             print(f"montecarlo: {g}: every run raised (see flags in {out_dir}/{g}/summary.json)", file=sys.stderr)
+        split = "" if not math.isfinite(s["std_along_m"]) else (   # runs logged before the split: none
+            f", along {s['mean_along_m']:+.1f} +- {s['std_along_m']:.1f} m, across {s['mean_across_m']:+.1f} +- "
+            f"{s['std_across_m']:.1f} m")
         print(f"montecarlo: {g}: median miss (CEP50) {s['median_miss_m']:.1f} m, p95 {s['p95_miss_m']:.1f} m, max "
-              f"{s['max_miss_m']:.1f} m, median heading error {s['median_heading_error_deg']:.1f} deg, along "
-              f"{s.get('mean_along_m', nan):+.1f} +- {s.get('std_along_m', nan):.1f} m, across "
-              f"{s.get('mean_across_m', nan):+.1f} +- {s.get('std_across_m', nan):.1f} m, flagged "
+              f"{s['max_miss_m']:.1f} m, median heading error {s['median_heading_error_deg']:.1f} deg{split}, flagged "
               f"{s['runs_with_flags']}, crashed {s['crashed_runs']}, missing {s['missing_runs']}", file=sys.stderr)
     flat = {} if wall_time_s is None else {"wall_time_s": round(wall_time_s, 1)}
     for g in guidances:
