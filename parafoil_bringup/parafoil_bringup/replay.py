@@ -11,6 +11,8 @@ import time
 
 from .core.bag import BagError, read_bag
 
+DISCOVERY_SETTLE_S = 0.5   # after every topic has a subscriber (s): see main
+
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="replay", description=__doc__.splitlines()[0])
@@ -53,7 +55,11 @@ def main(argv=None):
     t_wait = time.monotonic()
     while time.monotonic() - t_wait < args.wait_s and any(p.get_subscription_count() == 0 for p in pubs.values()):
         time.sleep(0.02)
-    time.sleep(0.1)
+    # then let the subscribers finish matching us: a count can come from another subscriber of the
+    # topic (every use_sim_time node subscribes to /clock) or from our side of a match the other side
+    # has not completed, and what is published before a reader has matched is lost to it, reliable or
+    # not (on a loaded 2-core machine, 0.1 s lost the first 7 clocks of a test bag)
+    time.sleep(DISCOVERY_SETTLE_S)
     matched = sum(p.get_subscription_count() > 0 for p in pubs.values())
     node.get_logger().info(f"replay: starting, {matched} of {len(pubs)} topics have subscribers")
     try:
