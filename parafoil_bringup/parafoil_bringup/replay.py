@@ -58,7 +58,7 @@ def main(argv=None):
     # then let the subscribers finish matching us: a count can come from another subscriber of the
     # topic (every use_sim_time node subscribes to /clock) or from our side of a match the other side
     # has not completed, and what is published before a reader has matched is lost to it, reliable or
-    # not (on a loaded 2-core machine, 0.1 s lost the first 7 clocks of a test bag)
+    # not (0.1 s lost the first 7 clocks of the test bag once, in a CI run on this 2-core machine)
     time.sleep(DISCOVERY_SETTLE_S)
     matched = sum(p.get_subscription_count() > 0 for p in pubs.values())
     node.get_logger().info(f"replay: starting, {matched} of {len(pubs)} topics have subscribers")
