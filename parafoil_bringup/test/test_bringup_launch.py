@@ -2,7 +2,6 @@
 it must build, start what `land` starts, with parameter files and executables that exist."""
 import ast
 import configparser
-import importlib.util
 import os
 import sys
 import types
@@ -45,11 +44,9 @@ def _entry_points(pkg):
     return {line.split("=")[0].strip() for line in lines if line.strip()}
 
 
-def test_launch_file_starts_what_land_starts(monkeypatch):
+def test_launch_file_starts_what_land_starts(monkeypatch, load_script):
     _stub_modules(monkeypatch)
-    spec = importlib.util.spec_from_file_location("land_launch", LAUNCH)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = load_script(os.path.relpath(LAUNCH, PKG))
     ld = mod.generate_launch_description()
     actions = ld.args[0]
     nodes = [a for a in actions if type(a).__name__ == "Node"]
