@@ -33,7 +33,8 @@ _here = os.path.dirname(__file__)
 sys.path[:0] = [os.path.join(_here, ".."), os.path.join(_here, "..", "..", "parafoil_common")]
 from parafoil_guidance.core import ScpGuidance  # noqa: E402
 from parafoil_guidance.core.cases import random_problem, replan_problem  # noqa: E402
-from parafoil_guidance.core.scp import _Discretization  # noqa: E402
+from parafoil_guidance.core.discretization import Discretization, rate_limited  # noqa: E402
+from parafoil_guidance.core.subproblem_data import plan_data  # noqa: E402
 
 
 def naive_solve(problem, iterations):
@@ -41,9 +42,9 @@ def naive_solve(problem, iterations):
     import cvxpy as cp
 
     g = ScpGuidance()
-    disc = _Discretization(problem)
+    disc = Discretization(problem)
     cs = g._structure(problem.nodes)
-    d = g._plan_data(problem, disc, cs)
+    d = plan_data(problem, disc, cs)
     psi = np.full(problem.nodes, problem.heading_rad)
     u0 = disc.v[0] * np.array([np.cos(problem.heading_rad), np.sin(problem.heading_rad)])
     e_f = np.array([np.cos(problem.target_heading_rad), np.sin(problem.target_heading_rad)])
@@ -70,7 +71,7 @@ def naive_solve(problem, iterations):
         if U.value is None:
             break
         ubar = np.vstack([u0, U.value])
-        psi = g._rate_limited(np.arctan2(ubar[:, 1], ubar[:, 0]), problem.heading_rad, disc.max_dpsi)
+        psi = rate_limited(np.arctan2(ubar[:, 1], ubar[:, 0]), problem.heading_rad, disc.max_dpsi)
     return time.perf_counter() - t0
 
 
@@ -157,7 +158,7 @@ def main():
         ko_ok += plan.keep_out_intrusion_m == 0.0
         # going round a zone centred on the path costs about (pi - 2) R of path: affordable when
         # the height to burn exceeds it (and the free plan reached the target)
-        if free.terminal_miss_m <= 1.0 and excess_path_m(_Discretization(p)) > (math.pi - 2.0) * q.keep_out[0].radius_m:
+        if free.terminal_miss_m <= 1.0 and excess_path_m(Discretization(p)) > (math.pi - 2.0) * q.keep_out[0].radius_m:
             ko_affordable += 1
             ko_reach += plan.keep_out_intrusion_m == 0.0 and plan.terminal_miss_m <= 1.0
     cap = ReplanSettings().warm_max_iterations

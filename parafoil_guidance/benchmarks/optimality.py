@@ -20,8 +20,9 @@ _here = os.path.dirname(__file__)
 sys.path[:0] = [os.path.join(_here, ".."), os.path.join(_here, "..", "..", "parafoil_common")]
 from parafoil_guidance.core import ScpGuidance  # noqa: E402
 from parafoil_guidance.core.cases import random_problem  # noqa: E402
+from parafoil_guidance.core.discretization import Discretization  # noqa: E402
 from parafoil_guidance.core.model import GL_NODES  # noqa: E402
-from parafoil_guidance.core.scp import _Discretization  # noqa: E402
+from parafoil_guidance.core.subproblem_data import plan_data  # noqa: E402
 
 
 def nlp_cost(problem, psi0_guesses, reach=False):
@@ -31,8 +32,8 @@ def nlp_cost(problem, psi0_guesses, reach=False):
     import casadi as ca
 
     g = ScpGuidance()
-    disc = _Discretization(problem)
-    d = g._plan_data(problem, disc, g._structure(problem.nodes))
+    disc = Discretization(problem)
+    d = plan_data(problem, disc, g._structure(problem.nodes))
     M = problem.nodes - 1
     X = ca.SX.sym("psi", M)
     s_miss = ca.SX.sym("s", 1)

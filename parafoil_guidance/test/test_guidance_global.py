@@ -13,8 +13,8 @@ import math
 import numpy as np
 import pytest
 from parafoil_guidance.core import GuidanceProblem, ScpGuidance, WindProfile
+from parafoil_guidance.core.discretization import Discretization
 from parafoil_guidance.core.model import GL_NODES
-from parafoil_guidance.core.scp import _Discretization
 from test_guidance_scp import check_plan, repropagate
 
 casadi = pytest.importorskip("casadi")
@@ -25,7 +25,7 @@ AIRSPEED, SINK, RATE = 18.5, 7.9, 0.3          # the issue's cases (the public n
 def reference_reaches(problem):
     """True if IPOPT finds a turn-rate feasible heading history that ends on the target."""
     ca = casadi
-    disc = _Discretization(problem)
+    disc = Discretization(problem)
     M = problem.nodes - 1
     X = ca.SX.sym("psi", M)
     psi = ca.vertcat(problem.heading_rad, X)

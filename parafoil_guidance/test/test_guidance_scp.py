@@ -265,8 +265,9 @@ def test_turn_acceleration_penalty_of_a_steady_turn_matches_its_closed_form():
     r that starts at the turn rate being flown costs w r^4 T (speed varies ~1 % here: 2 % tolerance)."""
     import dataclasses
 
+    from parafoil_guidance.core.discretization import Discretization
     from parafoil_guidance.core.problem import Weights
-    from parafoil_guidance.core.scp import _Discretization
+    from parafoil_guidance.core.subproblem_data import plan_data
     base = GuidanceProblem(x_m=0, y_m=0, z_m=300, heading_rad=0.3, target_x_m=0, target_y_m=0,
                            target_heading_rad=None, airspeed_mps=7.0, sink_rate_mps=3.0,
                            max_turn_rate_rps=0.3, nodes=160)   # fine grid: chord error r dt / 12 ~ 0.3 %
@@ -275,9 +276,9 @@ def test_turn_acceleration_penalty_of_a_steady_turn_matches_its_closed_form():
     costs = {}
     for wa in (0.0, w):
         p = dataclasses.replace(base, weights=Weights(turn_accel=wa), turn_rate_rps=r)
-        disc = _Discretization(p)
+        disc = Discretization(p)
         cs = g._structure(p.nodes, 2 if wa > 0 else 1)
-        d = g._plan_data(p, disc, cs)
+        d = plan_data(p, disc, cs)
         psi = p.heading_rad + r * (disc.t - disc.t[0])
         costs[wa] = g._true_cost(p, disc, d, psi, np.zeros(2))[0]
     # the penalty's quadrature covers the interior nodes: T less half of the first and last steps
@@ -310,14 +311,14 @@ def test_trust_region_rows_are_left_out_only_where_they_cannot_bind():
     further than that bound. A smaller trust region keeps its rows, and they bind."""
     import dataclasses
 
-    from parafoil_guidance.core.scp import _Discretization
+    from parafoil_guidance.core.discretization import Discretization
     rng = np.random.default_rng(21)
     for trust_fraction in (None, 0.1):
         for _ in range(4):
             p = random_problem(rng)
             if trust_fraction is not None:
                 p = dataclasses.replace(p, eps_u_mps=trust_fraction * p.airspeed_mps)
-            disc = _Discretization(p)
+            disc = Discretization(p)
             g = ScpGuidance()
             assert g._trust_region_redundant(p, disc) == (trust_fraction is None)
             g._trust_region_redundant = lambda *_: False          # rows in: measure the steps
