@@ -10,10 +10,8 @@ def solver_settings(fast):
     s.presolve_enable = False            # required for in-place data updates
     s.input_sparse_dropzeros = False
     if fast:
-        # The SCP stops at a 1e-3 relative cost change: 1e-6 interior-point tolerances suffice.
-        # 1e-5 saves one interior-point iteration of ~12 (8 % of the solver time) but its noisier
-        # subproblem optima stop the SCP early: on the 20 IPOPT optimality cases the converged
-        # plans' cost ratio went from a p90 within 2 % to 1.045 (benchmarks/optimality.py).
+        # the SCP stops at a 1e-3 relative cost change: 1e-6 suffices, and 1e-5's noisier optima
+        # stop it early (docs/method.md)
         s.equilibrate_enable = False
         s.iterative_refinement_enable = False
         s.tol_gap_abs = s.tol_gap_rel = s.tol_feas = 1e-6
@@ -42,7 +40,7 @@ class ConicSolver:
                 else:
                     held_A, held_b = self.held[skey]
                     # only the entries that changed (the lower-bound rows of A, the defect and
-                    # trust-region rows of b within a plan): 4x less update time, same solution bits
+                    # trust-region rows of b within a plan): less update time, the same solution bits
                     ai, bi = np.flatnonzero(A_data != held_A), np.flatnonzero(b != held_b)
                     new_P = {} if self.P_current is s else {"P": P.data}
                     s.update(q=q, A=(ai, A_data[ai]), b=(bi, b[bi]), **new_P)

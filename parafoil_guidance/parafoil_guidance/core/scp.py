@@ -177,10 +177,8 @@ class ScpGuidance:
 
     def initial_headings(self, problem, disc, warm_start: Plan | None, turn_sign: float = 0.0):
         """First iterate. Cold: turn (rate-limited) onto the bearing to the target, and onto the
-        landing heading for the last 30 % of the nodes; a feasible flight like the paper's
-        zero-input start (constant heading), but one that already heads for the target: on 80
-        benchmark cases the median SCP iterations fell from 20 to 14 and 75 instead of 67 converged,
-        median cost unchanged; one case the zero-input start left 526 m further from the target.
+        landing heading for the last 30 % of the nodes: feasible like the paper's zero-input start,
+        but already heading for the target (fewer iterations: docs/method.md).
         turn_sign (+1 left, -1 right) forces the direction of the first turn; 0: the shorter way.
         Warm: the previous plan re-anchored at the current heading."""
         n = problem.nodes
@@ -208,9 +206,7 @@ class ScpGuidance:
         an unreachable one by more than a turn's loss beyond the bound), the planner solves again
         from energy-aware guesses (core/initial_guess.py: direct homing, loops and S-turns each
         way, and the cold guess turning the other way), best guess first, and keeps the cheapest
-        plan. Distinct local optima are real: released overhead, the single-start plan never
-        turns and misses by the 2.3 km it had to burn; on 40 optimality cases one plan missed by
-        52 m turning right where turning left misses by 29 m. The extra starts stop at the first
+        plan. Distinct local optima are real (docs/method.md). The extra starts stop at the first
         plan that is not poor, after settings.extra_starts, or when the time budget is
         spent; each is a cold solve with the settings' iteration cap. The plan's diagnostics
         cover every start. The common case (the first plan reaches the target) stays single-start."""
@@ -269,12 +265,7 @@ class ScpGuidance:
         """Distinct initial headings for the extra starts, cheapest flown guess first. After a poor
         warm replan the first extra start is the warm plan itself solved cold (phase 1, whose
         speed slack lets the iterates leave the local optimum the warm solve settled in): a
-        flight is best served by a plan near the one it flies. On the `make land` mission one warm
-        replan (t = 122 s) converged 30 m off: the best-ranked guess, a left loop against the
-        right turn being flown, reached the target and the flight landed 15.3 m off (34 deg);
-        starting from the warm plan it lands 11.2 m off (7 deg); single-start, 8.7 m. On 150
-        noise-free default-campaign flights (7 with a multi-start) the median and p95 are the
-        same either way."""
+        flight is best served by a plan near the one it flies (docs/method.md)."""
         disc = Discretization(problem)
         d = sd.plan_data(problem, disc, self._problem_structure(problem, disc))
         psi_f = problem.target_heading_rad
@@ -336,9 +327,8 @@ class ScpGuidance:
         q[cs.i_ko] = w.keep_out
         offset = float(d["c"][0] * u0 @ u0)
         alpha5 = w.eps_h if w.eps_h is not None else 2.0 * w.miss * (disc.t[-1] - disc.t[0])
-        # The conic solver sees the cost in metres of terminal miss (divided by alpha1): with
-        # alpha1 = 100 its interior point needs 12 instead of 14 iterations (median, 457 captured
-        # subproblems) for the same solutions; obj_val is scaled back below.
+        # the conic solver sees the cost in metres of terminal miss (divided by alpha1): fewer
+        # interior-point iterations, the same solutions (docs/method.md); obj_val is scaled back
         scale = 1.0 / w.miss
         if d["acc"] is not None:
             q[:2 * cs.M] += d["q_acc"]
@@ -397,12 +387,9 @@ class ScpGuidance:
             iter_times.append(time.perf_counter() - ti)
             if phase == 1 and j_prev is not None and settled(j, j_prev):
                 phase, j_prev, cost_prev = 2, None, cost
-                # Phase 2 linearizes at the flight itself (|u| = v at the flown headings), not at
-                # the phase-1 solution, which the slack left inside the speed circle: linearized
-                # there, the model credits the push back out to |u| = v with extra distance the
-                # flight does not get, and the first phase-2 plans overshoot (flown cost 8.8 ->
-                # 1633 -> 7.9 -> 2.8 -> 0.52 on one case). 120 benchmark cases: median iterations
-                # 16 -> 12.5, 88 -> 93 % converged, same median cost.
+                # Phase 2 linearizes at the flight itself (|u| = v), not at the phase-1 solution inside
+                # the speed circle, whose push back out the model would credit as distance
+                # (docs/method.md, "Evidence behind the SCP's choices").
                 ubar = disc.v[:, None] * disc.unit(psi)
                 continue
             # phase 2 converged: the flown (feasible) cost has settled, and the convex model has
