@@ -16,7 +16,7 @@ def test_runner_survives_nan_navigation_sample():
 
 
 def test_fixed_seed_landings_within_the_targets():
-    """Regression guard on fixed seeds of the default campaign (the statistics: docs/results.md).
+    """Regression guard on fixed seeds of the default campaign (the statistics: docs/history.md).
     Light turbulence, seeds 0-19: median miss within the p95 target (15 m) and median heading error
     within the 10 deg target, no flags. No single seed is bounded: in the 600-run campaign about a
     third of the flights miss by more than 15 m, so a one-seed bound tests the realization, and
@@ -32,7 +32,7 @@ def test_fixed_seed_landings_within_the_targets():
     calm = load_campaign(overrides={"turbulence": "none", "nav_position_std_m": 0.0, "nav_velocity_std_mps": 0.0,
                                     "nav_heading_std_deg": 0.0, "nav_latency_s": 0.0})
     calm_miss = [run(scenario(calm, seed, "scp"))["miss_m"] for seed in range(8)]
-    # the calm campaign (100 runs, docs/results.md): median 2.0 m, max 12.3 m
+    # the calm campaign (100 runs, docs/history.md): median 2.0 m, max 12.3 m
     assert np.median(calm_miss) <= 2.5 and max(calm_miss) <= 12.3, calm_miss
 
 

@@ -16,7 +16,7 @@ HAND_TUNED = {"k_heading": 0.8, "k_cross": 0.015, "cross_sat_m": 25.0, "max_turn
 
 def test_defaults_reproduce_the_snowflake_hand_tuning():
     """All but the cross-track gain: its damping ratio went from the hand tuning's 1.25 to 0.7
-    (session 17) and 0.55 (session 23, with the feedforward lead; docs/results.md), so k_cross
+    (session 17) and 0.55 (session 23, with the feedforward lead; docs/history.md), so k_cross
     (1 / zeta^2) is (1.25 / zeta)^2 times the hand-tuned."""
     d = dataclasses.asdict(ControllerGains().derive(SNOWFLAKE))
     for name, value in HAND_TUNED.items():

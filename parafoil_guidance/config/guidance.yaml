@@ -8,13 +8,13 @@ parafoil_guidance:
     min_replan_time_constants: 4.2  # below this height, in turn time constants of descent at the measured sink rate, keep tracking the last plan
     authority_fraction: 0.5  # plans turn at most this fraction of the identified turn gain (the rest is the controller's feedback room) in turbulence (estimated gust RMS at or above margin_gust_reference); after a brake jam, of the authority the controller reports left
     authority_fraction_calm: 0.7  # the same in calm air (estimated gust RMS at or below margin_gust_floor), linear in between: the feedback's room is for the gusts
-    nodes: 35  # SCP nodes N (the paper: no gain beyond 40; fewer plan as well open loop but land worse: docs/results.md)
+    nodes: 35  # SCP nodes N (the paper: no gain beyond 40; fewer plan as well open loop but land worse: docs/history.md)
     warm_max_iterations: 12  # a warm replan stops after this many SCP iterations; the next replan continues from it (real-time iteration)
     final_approach_turns: 2.0  # final approach: the last this-many 1 / k of a plan (the time to turn 1 rad at full deflection) fly at the lower turn-rate bound below, so plans line up into the wind
     final_approach_turn_fraction: 0.2  # turn-rate bound on the final approach, fraction of the identified turn gain
     final_approach_release_radii: 0.2  # a plan that the final approach's bound leaves missing the target by more than this many min turn radii (V / k) is solved again with the planning bound to the ground, and that plan is flown if it misses by at least 1 m less; NaN = always keep the bound
     authority_fraction_recovery: 0.9  # a plan that still misses by more than recovery_radii is solved again turning at up to this fraction of the identified turn gain before its final approach, and flown if it misses by at least 1 m less; NaN = never
-    recovery_radii: 0.1  # ... the miss, in min turn radii (V / k), beyond which that is tried: a surplus the planning bound cannot loop away misses by up to a turn radius, a gust's surplus met late by a fraction of one; the second solve is kept only when it lands nearer (docs/results.md)
+    recovery_radii: 0.1  # ... the miss, in min turn radii (V / k), beyond which that is tried: a surplus the planning bound cannot loop away misses by up to a turn radius, a gust's surplus met late by a fraction of one; the second solve is kept only when it lands nearer (docs/history.md)
     final_approach_replan_cap: false  # replans made inside the final approach keep its turn-rate bound too (false: they steer with the full planning bound; the plans before it made the vehicle line up)
     sink_from_flight_mean: true  # the time to go from the flight's mean sink rate (density-normalized) plus the filtered sink's departure from it, decaying over the gust correlation time; false: the filtered sink alone
     filter_time_constants: 7.5  # low-pass time constant of the measured airspeed and sink rate, in turn time constants

@@ -75,7 +75,7 @@ def test_a_steady_glide_is_density_similar(name):
     """Every force but weight scales with rho V^2 once the apparent mass scales with rho (it is air
     moved with the canopy), so a steady glide keeps its attitude and glide ratio, and airspeed and
     sink both scale as sqrt(rho0 / rho) (ISA truth density). With the apparent mass held at its
-    sea-level value the trim drifted with altitude and this failed (docs/results.md)."""
+    sea-level value the trim drifted with altitude and this failed (docs/history.md)."""
     sim = Simulator(SimConfig(vehicle=load_vehicle(name), turbulence=TurbulenceSettings(level="none"),
                               initial=InitialState(z_m=1300.0)))
     for _ in range(120):                   # settle on the trim glide in 0.5 s holds

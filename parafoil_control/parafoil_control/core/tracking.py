@@ -85,7 +85,7 @@ class ControllerGains:
                                              "+ heading feedback, no cross-track term): a turn begun in the flare's "
                                              "flare_time_constants lags is not finished before touchdown, and the "
                                              "canopy lands off the landing heading for the little cross-track "
-                                             "error it would take out (docs/results.md, session 29); false = track "
+                                             "error it would take out (docs/history.md, session 29); false = track "
                                              "to the ground",
                                        in_flight=True)
     terminal_nav_gain: float = setting(2.0, "N of the terminal law: over the last N / k_heading s before the flare "

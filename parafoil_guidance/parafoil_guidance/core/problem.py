@@ -23,7 +23,7 @@ NODES_RANGE = (3, 200)
 # N only limits how finely the heading can change. The paper found no gain beyond 40 nodes. Open
 # loop fewer nodes already plan as well (benchmarks/node_count.py), but the closed loop lands
 # measurably worse with 30 (why is not known: not the warm replans' iteration cap); 35 land as 40
-# do and stay within the speed targets of bench_scp.py (the campaigns: docs/results.md).
+# do and stay within the speed targets of bench_scp.py (the campaigns: docs/history.md).
 DEFAULT_NODES = 35
 MAX_AIRSPEED_MPS = 100.0
 MAX_SINK_RATE_MPS = 50.0
@@ -241,7 +241,7 @@ class GuidanceProblem:
         """Phase-1 eps_h. Larger settles the convex model's cost in fewer iterations (the
         lower-bound half-plane and the ||u|| <= v + eps_h disc bound each step to about
         2 sqrt(v eps_h)), but the flown trajectory (|u| = v) then converges only linearly to it;
-        phase 2 removes the slack. 0.02 v trades the two (docs/results.md, design decisions)."""
+        phase 2 removes the slack. 0.02 v trades the two (docs/history.md, design decisions)."""
         return self.eps_h_mps if self.eps_h_mps is not None else 0.02 * self.airspeed_mps
 
     @classmethod

@@ -21,7 +21,7 @@ from .wind_estimator import WindEstimator, WindEstimatorSettings
 
 @dataclass
 class ReplanSettings:
-    """In-flight replanning. The measured effect of each choice is in docs/results.md."""
+    """In-flight replanning. The measured effect of each choice is in docs/history.md."""
 
     replan_period_turns: float = setting(1.0, "replan period, in 1 / k (the time to turn 1 rad at full deflection): "
                                               "replanning faster than the vehicle turns only re-chooses among plans "
@@ -39,7 +39,7 @@ class ReplanSettings:
                                                   "margin_gust_floor), linear in between: the feedback's room is "
                                                   "for the gusts", 0.05, 1.0)
     nodes: int = setting(DEFAULT_NODES, "SCP nodes N (the paper: no gain beyond 40; fewer plan as well "
-                                        "open loop but land worse: docs/results.md)", *NODES_RANGE)
+                                        "open loop but land worse: docs/history.md)", *NODES_RANGE)
     warm_max_iterations: int = setting(12, "a warm replan stops after this many SCP iterations; the next replan "
                                            "continues from it (real-time iteration)", 1, 200)
     final_approach_turns: float = setting(2.0, "final approach: the last this-many 1 / k of a plan (the time to "
@@ -62,7 +62,7 @@ class ReplanSettings:
     recovery_radii: float = setting(0.1, "... the miss, in min turn radii (V / k), beyond which that is tried: a "
                                          "surplus the planning bound cannot loop away misses by up to a turn "
                                          "radius, a gust's surplus met late by a fraction of one; the second "
-                                         "solve is kept only when it lands nearer (docs/results.md)", 0.0, 100.0)
+                                         "solve is kept only when it lands nearer (docs/history.md)", 0.0, 100.0)
     final_approach_replan_cap: bool = setting(False, "replans made inside the final approach keep its turn-rate "
                                                      "bound too (false: they steer with the full planning bound; "
                                                      "the plans before it made the vehicle line up)")
@@ -348,7 +348,7 @@ class Replanner:
     def _solve_released(self, problem, plan, max_rate, release_m):
         """The final approach's bound lines plans up into the wind early; with little turn authority
         (a heavy canopy) it also leaves too little time to burn a surplus before it, and a target that
-        the planning bound still reaches is missed long (docs/results.md). Such a plan (missing by
+        the planning bound still reaches is missed long (docs/history.md). Such a plan (missing by
         more than release_m) is solved again with the planning bound to the ground, and that plan
         is flown when it misses by at least the planner's reach_m (1 m) less. Both solves count in the
         plan's effort."""
@@ -363,7 +363,7 @@ class Replanner:
         """A plan that still misses at the planning bound may be one the bound itself makes: the
         authority_fraction of k it keeps for the feedback can leave a canopy with a surplus no room
         to burn it (a loop at the bound is 2 pi V / (f k) of path; a 200-kg canopy released near the
-        target at low height, docs/results.md). Such a plan, missing by more than recovery_m
+        target at low height, docs/history.md). Such a plan, missing by more than recovery_m
         (recovery_radii turn radii: a loop that does not fit leaves up to one), is solved again turning at up to rate
         (derived(): authority_fraction_recovery of k) before its final approach (whose bound keeps
         the landing heading), and that plan is flown when it misses by at least the planner's reach_m
@@ -439,7 +439,7 @@ class Replanner:
         t_go = self._time_to_go_s(z)
         if not self.s.final_approach_replan_cap and t_go <= d["final_approach_s"]:
             # inside the final approach the bound would cap every remaining step: a vehicle a gust or
-            # the tracking lag left misaligned could no longer reach the target (docs/results.md)
+            # the tracking lag left misaligned could no longer reach the target (docs/history.md)
             fa_rate = max_rate
         self.range_spread.update(t, z, self.airspeed, t_go, 0.5 * d["replan_period_s"])
         self.reach_margin = min(self.s.reach_margin_sigmas * self.range_spread.rms, self.s.reach_margin_max)

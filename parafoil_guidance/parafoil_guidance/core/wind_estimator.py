@@ -14,7 +14,7 @@ with two things a parafoil does that a point mass does not:
   vehicle's altitude, not one a slow filter is still bringing down.
 - beta(omega) = beta_full omega / k: in a turn the canopy points into the turn and the air
   velocity lags the heading. Without the term the crab is a lateral velocity the filter can only
-  call a gust, which the plans then fly as wind (the still-air figures: docs/results.md, session
+  call a gust, which the plans then fly as wind (the still-air figures: docs/history.md, session
   13). beta_full (the crab at the full turn rate k, the identified turn gain) is a slow state.
 An extended Kalman filter on s = [V_ref, beta_full, g_e, g_n] (the air velocity points along
 psi + beta: the model is linearized at each prediction), V_ref a slow random walk, g a first-order

@@ -12,7 +12,7 @@ Apparent mass is the air the canopy moves with it, so it scales with the air den
 & Brown's coefficients are rho times canopy volumes. The vehicle file gives it at sea level
 (APPARENT_MASS_DENSITY_KGPM3, this project's reading of Table 5.3), and set_air_density scales it.
 Held fixed instead, it made the trim drift with altitude: the Munk moment (Ma_x - Ma_z) u w grows
-as 1 / rho while every aerodynamic moment stays the same (measured in docs/results.md). Its rate of
+as 1 / rho while every aerodynamic moment stays the same (measured in docs/history.md). Its rate of
 change (dMa/dt: the density's, ~1e-4 per metre of descent) is neglected, as the reaction to air
 acceleration is.
 The equations are written in the frame moving with the local air mass: in a uniform steady wind
