@@ -6,12 +6,11 @@ received, nothing re-serialized) with the publishers' durability, so latched top
 plans, touchdown) are caught even when they were published before the recorder started.
 SIGINT/SIGTERM (or node shutdown) close the bag properly: summary, footer, metadata.yaml.
 """
-import importlib
 import os
 from dataclasses import dataclass
 
 from parafoil_common.core.settings import setting
-from parafoil_common.ros_interface import declare_settings, run_node
+from parafoil_common.ros_interface import declare_settings, message_class, run_node
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -23,11 +22,6 @@ from .core.bag import BagWriter
 class RecorderSettings:
     output: str = setting("bag", "bag directory to create (must not exist or be empty)")
     discovery_period_s: float = setting(0.2, "topic discovery period (wall s)", 0.01, 10.0)
-
-
-def message_class(type_name):
-    pkg, _, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{pkg}.msg"), name)
 
 
 class RecorderNode(Node):

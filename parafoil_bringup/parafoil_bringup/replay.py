@@ -36,9 +36,8 @@ def main(argv=None):
         return 2
     msgs.sort(key=lambda m: m[2])
     import rclpy
+    from parafoil_common.ros_interface import message_class
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-
-    from .recorder import message_class
     rclpy.init(args=["--ros-args", *(args.ros_args or [])])
     node = rclpy.create_node("parafoil_replay")
     meta = _durabilities(args.bag)

@@ -6,9 +6,10 @@ import re
 import numpy as np
 import pytest
 import yaml
-from parafoil_bringup.core.bag import BagError, message_definition, read_bag
+from parafoil_bringup.core.bag import BagError, read_bag
 from parafoil_bringup.core.campaign import CampaignError, load_campaign, scenario
 from parafoil_common.core.vehicle_scales import VehicleScales
+from parafoil_common.msg_definitions import message_definition
 
 CONFIG = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "config")
 
@@ -34,7 +35,7 @@ def test_full_definitions_match_rosbags_typestore(type_name):
     ours = sections(message_definition(type_name))
     theirs = sections(ref)
     assert ours.keys() == theirs.keys()
-    from parafoil_bringup.core.bag import BUILTIN
+    from parafoil_common.msg_definitions import BUILTIN
 
     def qualified(section, line):
         # the .msg files (and rosbag2) name same-package types unqualified; rosbags qualifies them

@@ -55,10 +55,18 @@ TOPIC = {
     "keep_out_active": "/parafoil/guidance/keep_out_active",   # out (latched): the zones the plans keep out of
     "keep_out_outline": "/parafoil/guidance/keep_out_outline", # out (latched): a closed nav_msgs/Path per zone
     "control_diag": "/parafoil/control/diagnostics",
+    "scene": "/parafoil/scene",                                # out: visualization_msgs/MarkerArray (live view)
 }
 WORLD_FRAME = "map"
 BODY_FRAME = "base_link"
 BRAKE_NAMES = ["left_brake", "right_brake"]
+
+
+def message_class(type_name):
+    """The Python class of 'pkg/msg/Type' (the generated message module)."""
+    import importlib
+    pkg, _, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.msg"), name)
 
 
 def latched_qos():
