@@ -40,7 +40,7 @@ def _latest(runs_dir, run_id):
 GUIDANCE_EXECUTABLES = {"scp": ("guidance_node", "guidance.yaml"), "em": ("em_node", "em.yaml")}
 
 
-def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp", vehicle=None, kill_guidance_at_s=None):
+def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp", vehicle=None, kill_guidance_at_s=None, live_port=None):
     env = dict(os.environ)
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     env["ROS_DOMAIN_ID"] = str(random.Random(os.getpid() ^ int(time.time())).randint(1, 101))
@@ -60,11 +60,16 @@ def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp", vehicle=None, ki
           os.path.join(_share("parafoil_guidance"), "config", params), *sim_time)
     start("control", "parafoil_control", "control_node", "--params-file",
           os.path.join(_share("parafoil_control"), "config", "control.yaml"), *sim_time)
-    _wait_for_subscribers(env, timeout_s=20.0)
+    listeners = 3   # odometry subscribers the sim waits for: guidance, control, recorder (and the live view)
+    if live_port is not None:
+        start("live", "parafoil_foxglove", "live_node", "-p", f"port:={live_port}", *sim_time)
+        listeners = 4
+    # all four start together: the sim loads its plant while the others come up, and flies once
+    # guidance, control and recorder listen (start_when_subscribers)
     t0 = time.monotonic()
     sim_yaml = os.path.join(_share("parafoil_sim"), "config", "sim.yaml")
     start("sim", "parafoil_sim", "sim_node", "--params-file", sim_yaml,
-          "-p", f"seed:={seed}", "-p", "exit_on_touchdown:=true", "-p", "start_when_subscribers:=3",
+          "-p", f"seed:={seed}", "-p", "exit_on_touchdown:=true", "-p", f"start_when_subscribers:={listeners}",
           *(("-p", f"vehicle:={vehicle}") if vehicle else ()), *extra_sim)
     rc = None
     clock = _SimClock(env) if kill_guidance_at_s is not None else None
@@ -100,11 +105,31 @@ def fly_ros(out, seed, timeout_s, extra_sim=(), guidance="scp", vehicle=None, ki
             clock.close()
     flight_wall = time.monotonic() - t0
     time.sleep(0.3)  # the recorder receives the latched touchdown
-    for name in ("sim", "control", "guidance", "recorder"):
-        _stop(procs[name][0])
+    cpu = {name: _cpu_s(p.pid) for name, (p, _) in procs.items() if p.poll() is None}
+    for name in ("sim", "control", "guidance", "live", "recorder"):
+        if name in procs:
+            _stop(procs[name][0])
     for p, log in procs.values():
         log.close()
-    return rc, flight_wall, {n: p.returncode for n, (p, _) in procs.items()}
+    return rc, flight_wall, {n: p.returncode for n, (p, _) in procs.items()}, cpu
+
+
+def _cpu_s(pid):
+    """CPU seconds (user + system) of a process and its descendants so far, from /proc (Linux);
+    None where /proc cannot tell."""
+    tick = os.sysconf("SC_CLK_TCK")
+    total, todo = 0.0, [pid]
+    try:
+        while todo:
+            p = todo.pop()
+            with open(f"/proc/{p}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+            total += (int(fields[11]) + int(fields[12])) / tick      # utime, stime
+            with open(f"/proc/{p}/task/{p}/children") as f:
+                todo += [int(c) for c in f.read().split()]
+    except (OSError, ValueError, IndexError):
+        return None
+    return round(total, 2)
 
 
 class _SimClock:
@@ -134,27 +159,6 @@ class _SimClock:
         self._ctx.try_shutdown()
 
 
-def _wait_for_subscribers(env, timeout_s):
-    """Start the sim only when guidance, control and recorder listen (no lost first messages)."""
-    import rclpy
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx, domain_id=int(env["ROS_DOMAIN_ID"]))
-    node = rclpy.create_node("parafoil_land_launcher", context=ctx)
-    t0 = time.monotonic()
-    try:
-        while time.monotonic() - t0 < timeout_s:
-            names = set(node.get_node_names())
-            if {"parafoil_guidance", "parafoil_control", "parafoil_recorder"} <= names and \
-                    node.count_subscribers("/parafoil/odom") >= 2:
-                time.sleep(0.3)
-                return
-            time.sleep(0.05)
-        print("land: nodes did not come up within 20 s; starting the sim anyway", file=sys.stderr)
-    finally:
-        node.destroy_node()
-        ctx.try_shutdown()
-
-
 def _stop(p, grace_s=5.0):
     if p.poll() is not None:
         return
@@ -181,6 +185,9 @@ def main(argv=None):
     ap.add_argument("--in-process", action="store_true", help="ROS-free closed loop instead of the node set")
     ap.add_argument("--kill-guidance-at", type=float, default=None, metavar="T",
                     help="fault: SIGKILL the guidance node at sim time T (s) and start it again")
+    ap.add_argument("--live", action="store_true",
+                    help="serve the flight to Foxglove while it flies (parafoil_foxglove live_node)")
+    ap.add_argument("--live-port", type=int, default=8765, help="WebSocket port of --live (default 8765)")
     ap.add_argument("--rate-factor", type=float, default=None, metavar="X",
                     help="sim speed, x real time (default: as fast as the nodes answer). A restart takes wall "
                          "time: at x1 it costs the flight what it would cost a real one")
@@ -199,11 +206,15 @@ def main(argv=None):
     if args.in_process:
         return _land_in_process(args, out, run_id)
     print(f"land: flying the default mission (parafoil_sim/config/sim.yaml, seed {args.seed}, {args.guidance} "
-          f"guidance) through 4 ROS processes; logs and bag in {out}", flush=True)
+          f"guidance) through {5 if args.live else 4} ROS processes; logs and bag in {out}", flush=True)
+    if args.live:
+        print(f"land: live view on ws://127.0.0.1:{args.live_port} (Foxglove: Open connection -> Foxglove "
+              "WebSocket; layout docs/foxglove_layout.json)", flush=True)
     w0 = time.monotonic()
     extra_sim = ("-p", f"rate_factor:={args.rate_factor}") if args.rate_factor is not None else ()
-    rc, flight_wall, codes = fly_ros(out, args.seed, args.timeout, extra_sim=extra_sim, guidance=args.guidance,
-                                     vehicle=args.vehicle, kill_guidance_at_s=args.kill_guidance_at)
+    rc, launch_wall, codes, cpu = fly_ros(out, args.seed, args.timeout, extra_sim=extra_sim, guidance=args.guidance,
+                                     vehicle=args.vehicle, kill_guidance_at_s=args.kill_guidance_at,
+                                     live_port=args.live_port if args.live else None)
     from .core.bag import BagError
     from .report import report
     try:
@@ -211,10 +222,15 @@ def main(argv=None):
     except BagError as e:
         print(f"land: no usable bag: {e}", file=sys.stderr)
         return 1
+    # the flight's wall time as the sim measured it (first step to touchdown); else from the launch
+    flight_wall = summary.get("flight_wall_s") or launch_wall
+    if "sim_cpu_s" in summary:    # the sim has exited by now: it reported its own
+        cpu["sim"] = round(summary.pop("sim_cpu_s"), 2)
     bag_bytes = sum(os.path.getsize(os.path.join(out, "bag", f)) for f in os.listdir(os.path.join(out, "bag")))
     summary.update(run_id=run_id, wall_time_s=round(flight_wall, 3), total_wall_time_s=round(time.monotonic() - w0, 3),
                    real_time_factor=round(summary["flight_time_s"] / flight_wall, 2) if flight_wall > 0 else None,
-                   bag_size_bytes=bag_bytes, exit_codes=codes, seed=args.seed, guidance=args.guidance)
+                   bag_size_bytes=bag_bytes, exit_codes=codes, seed=args.seed, guidance=args.guidance,
+                   cpu_s=cpu)
     with open(os.path.join(out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
     _latest(args.runs_dir, run_id)
@@ -224,6 +240,12 @@ def main(argv=None):
           f"{summary.get('heading_error_deg', float('nan')):.1f} deg, vertical "
           f"{summary.get('touchdown_vertical_mps', float('nan')):.2f} m/s; {summary['plans']} plans, median solve "
           f"{summary.get('solve_time_ms_median', float('nan')):.1f} ms; bag {bag_bytes / 1e6:.1f} MB")
+    print(f"land: CPU s per process: {', '.join(f'{n} {c}' for n, c in cpu.items())}; "
+          f"total wall {summary['total_wall_time_s']:.1f} s (start-up, flight, report)")
+    from .results import campaign_context
+    context = campaign_context(summary["miss_m"]) if "miss_m" in summary and args.guidance == "scp" else None
+    if context:
+        print(f"land: miss {context} (docs/results.md)")
     print(f"land: {out}/ (bag/, summary.json, report.png, *.log); runs/latest -> {run_id}; replay with "
           f"`ros2 run parafoil_bringup replay {out}/bag`")
     print(json.dumps({k: summary.get(k) for k in ("miss_m", "heading_error_deg", "flight_time_s", "wall_time_s",

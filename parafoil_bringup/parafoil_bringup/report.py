@@ -20,9 +20,8 @@ TOPICS = ("/parafoil/odom", "/parafoil/brake_cmd", "/parafoil/guidance/trajector
 
 def decode(messages):
     """{topic: [(log_time_s, msg), ...]} for the topics the report needs (rclpy deserialization)."""
+    from parafoil_common.ros_interface import message_class
     from rclpy.serialization import deserialize_message
-
-    from .recorder import message_class
     out = {t: [] for t in TOPICS}
     for topic, type_name, log_ns, data in messages:
         if topic in out:
@@ -61,7 +60,7 @@ def analyse(dec):
     if dec["/parafoil/touchdown"]:
         td = diagnostic_values(dec["/parafoil/touchdown"][-1][1])
         for k in ("miss_m", "heading_error_deg", "touchdown_vertical_mps", "touchdown_horizontal_mps",
-                  "touchdown_along_m", "touchdown_across_m", "x_m", "y_m", "t_s"):
+                  "touchdown_along_m", "touchdown_across_m", "x_m", "y_m", "t_s", "flight_wall_s", "sim_cpu_s"):
             if k in td:
                 summary[k] = td[k]
         summary["touchdown"] = dec["/parafoil/touchdown"][-1][1].status[0].message

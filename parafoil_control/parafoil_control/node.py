@@ -98,7 +98,7 @@ class ControlNode(Node):
         self.steps = 0
         self.stamps = StampGate()          # no command from a sample out of time order
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(0.01, self._sync_watchdog, clock=self._steady)
+        self.create_timer(min(0.05, self.sync_timeout_s / 5.0), self._sync_watchdog, clock=self._steady)
 
     def _on_wind(self, msg):
         try:

@@ -35,4 +35,5 @@ parafoil_sim:
     exit_on_touchdown: false  # stop spinning after touchdown
     start_when_subscribers: 0  # start the flight when this many nodes subscribe to the odometry and a brake publisher is matched
     start_timeout_s: 10.0  # start anyway after this wall time (s)
+    start_settle_s: 0.5  # wall time between the subscribers matching and the first step (s): every endpoint of theirs finishes matching
     nav_drop_rate: 0.0  # fraction of navigation messages lost on the link (the sample is not published; the sim holds the last command and steps on)

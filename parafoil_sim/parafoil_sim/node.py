@@ -49,6 +49,8 @@ class SimNodeSettings:
     start_when_subscribers: int = setting(0, "start the flight when this many nodes subscribe to the odometry "
                                              "and a brake publisher is matched", 0, 100)
     start_timeout_s: float = setting(10.0, "start anyway after this wall time (s)", 0.0, 600.0)
+    start_settle_s: float = setting(0.5, "wall time between the subscribers matching and the first step (s): "
+                                         "every endpoint of theirs finishes matching", 0.0, 10.0)
     nav_drop_rate: float = setting(0.0, "fraction of navigation messages lost on the link (the sample is not "
                                         "published; the sim holds the last command and steps on)", 0.0, 0.9)
 
@@ -62,6 +64,8 @@ class SimNode(Node):
             st.lockstep_timeout_s
         self.max_time_s, self.exit_on_touchdown = st.max_time_s, st.exit_on_touchdown
         self.start_subscribers, self.start_timeout_s = st.start_when_subscribers, st.start_timeout_s
+        self.start_settle_s = st.start_settle_s
+        self.t_matched = None
         self.nav_drop_rate = st.nav_drop_rate
         self.nav_dropped = 0
         self.truth = truth_wind(self.scn)
@@ -70,6 +74,7 @@ class SimNode(Node):
             self.sim = build_sim(self.scn, self.truth)
         except VehicleError as e:
             raise ParameterError(f"parameter 'vehicle': {e}") from None
+        self.sim.warm_up()
         self._link_rng = random_streams(self.scn.seed)["link"]
         self.psi_f = landing_heading_rad(self.known)   # what the report measures the heading error to
         from diagnostic_msgs.msg import DiagnosticArray
@@ -103,7 +108,9 @@ class SimNode(Node):
             f"{self.scn.turbulence} turbulence, seed {self.scn.seed}, rate factor {self.rate_factor or 'max'}")
         # wall-clock watchdog: kicks off the run, paces rate_factor > 0, enforces the lockstep timeout
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.timer = self.create_timer(0.005, self._watchdog, clock=self._steady)
+        # paced runs step on it (5 ms of jitter); lockstep runs only need it for the start and the
+        # lockstep timeout, and each wake-up costs the executor a wait-set rebuild
+        self.timer = self.create_timer(0.005 if self.rate_factor > 0.0 else 0.05, self._watchdog, clock=self._steady)
         self._started = False
         self.t_created = None
 
@@ -177,6 +184,11 @@ class SimNode(Node):
                                  and self.sub_brakes.get_publisher_count() >= 1)
             if not matched and time.monotonic() - self.t_created < self.start_timeout_s:
                 return
+            if matched and n > 0:
+                if self.t_matched is None:
+                    self.t_matched = time.monotonic()
+                if time.monotonic() - self.t_matched < self.start_settle_s:
+                    return
             if not matched:
                 self.get_logger().warning(f"only {self.pub_odom.get_subscription_count()} odometry subscribers after "
                                           f"{self.start_timeout_s} s: starting anyway")
@@ -200,7 +212,9 @@ class SimNode(Node):
         pos = land.position_m
         values = {"t_s": float(self.sim.t), "x_m": float(pos[0]), "y_m": float(pos[1]),
                   **landing_errors(pos, land.velocity_mps, land.heading_rad, self.psi_f),
-                  "held_steps": self.held_steps, "nav_dropped": self.nav_dropped, "seed": self.scn.seed}
+                  "held_steps": self.held_steps, "nav_dropped": self.nav_dropped, "seed": self.scn.seed,
+                  "flight_wall_s": time.monotonic() - self.t_wall0,   # first step to touchdown
+                  "sim_cpu_s": time.process_time()}
         self._publish_clock(self.sim.t)
         level, text = (0, "touchdown") if land.touched_down else (2, "timeout before touchdown")
         self.pub_td.publish(diagnostic_array(self.sim.t, "parafoil/touchdown", level, text, values))

@@ -34,6 +34,7 @@ SCHEMAS = {
         "t_s": float, "x_m": float, "y_m": float, "miss_m": float, "heading_error_deg": float,
         "touchdown_vertical_mps": float, "touchdown_horizontal_mps": float, "touchdown_along_m": float,
         "touchdown_across_m": float, "held_steps": int, "nav_dropped": int, "seed": int,
+        "flight_wall_s": float, "sim_cpu_s": float,   # first step to touchdown; the sim process CPU
     },
 }
 

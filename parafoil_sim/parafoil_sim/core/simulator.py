@@ -4,6 +4,7 @@ API (ROS-free): ``sim = Simulator(config); nav = sim.reset(); nav = sim.step(lef
 Commands are normalised brake deflections (0..1, saturated here); the truth integrates with RK4
 at ``truth_rate_hz``; ``sim.touchdown`` is set (interpolated to z = 0) when the ground is hit.
 """
+import copy
 import math
 from collections import deque
 from dataclasses import dataclass, field
@@ -81,7 +82,6 @@ class Simulator:
         self.vehicle = config.vehicle or load_vehicle("snowflake")
         self.faults = config.faults
         if self.faults.turn_rate_scale != 1.0:     # the turn response off the identified one
-            import copy
             self.vehicle = copy.deepcopy(self.vehicle)
             for key in ("Clda", "Cnda"):
                 self.vehicle.aero[key] *= self.faults.turn_rate_scale
@@ -142,6 +142,12 @@ class Simulator:
             cmd = min(max(self.command[i], 0.0), 1.0)            # saturation
             d = (cmd - self.brakes[i]) * a
             self.brakes[i] += min(max(d, -lim), lim)             # rate limit
+
+    def warm_up(self):
+        """Load (or compile) the numba inner loop now, on a copy: a flight's first step then does
+        not pay it (about 1.5 s in a fresh process). The simulator itself is unchanged."""
+        if self._kernel is not None:
+            copy.deepcopy(self).step(0.0, 0.0, self.dt)
 
     def step(self, left, right, duration_s):
         """Hold the commands for duration_s (integer number of truth steps); returns nav."""
