@@ -3,12 +3,12 @@
 SHELL := /bin/bash
 PY ?= python3
 VENV := .venv
-PKGS := parafoil_common parafoil_guidance parafoil_control parafoil_sim parafoil_bringup
+PKGS := parafoil_common parafoil_guidance parafoil_control parafoil_sim parafoil_foxglove parafoil_bringup
 PKG_META := $(foreach p,$(PKGS),$(p)/package.xml $(p)/setup.py $(p)/setup.cfg $(wildcard $(p)/config/*)) $(shell find $(PKGS) -name "*.py" -not -path "*/test/*")
 DEPS_STAMP := $(VENV)/.deps-$(shell cat requirements.in requirements.lock | sha1sum | cut -c1-12)
 BUILD_STAMP := ros2_ws/install/.build-stamp
 
-.PHONY: setup test land bench lint clean lock campaign
+.PHONY: setup test land bench lint clean lock campaign results results-quick
 setup: $(BUILD_STAMP)
 
 $(DEPS_STAMP): requirements.in requirements.lock
@@ -32,6 +32,14 @@ test: setup
 
 bench: setup
 	source env.sh && python parafoil_guidance/benchmarks/bench_scp.py && python parafoil_sim/benchmarks/bench_plant.py
+
+# The figures page (docs/results.md, results.json, the README's table), from the commands' JSON lines.
+results: setup
+	source env.sh && python -m parafoil_bringup.results
+
+# The same in minutes, into runs/results_quick/ (8-run campaigns: a check, not the published figures).
+results-quick: setup
+	source env.sh && python -m parafoil_bringup.results --quick
 
 campaign: setup
 	source env.sh && ros2 run parafoil_bringup montecarlo --runs 600 --guidance both --jobs 2 --out runs/campaign

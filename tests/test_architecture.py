@@ -10,9 +10,11 @@ import xml.etree.ElementTree as ET
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-PACKAGES = ("parafoil_common", "parafoil_guidance", "parafoil_control", "parafoil_sim", "parafoil_bringup")
+PACKAGES = ("parafoil_common", "parafoil_guidance", "parafoil_control", "parafoil_sim", "parafoil_foxglove",
+            "parafoil_bringup")
 ALLOWED_SIBLINGS = {
     "parafoil_common": set(),
+    "parafoil_foxglove": {"parafoil_common"},
     "parafoil_guidance": {"parafoil_common"},
     "parafoil_control": {"parafoil_common"},
     "parafoil_sim": {"parafoil_common"},
@@ -23,7 +25,10 @@ ROSDEP = {"numpy": "python3-numpy", "scipy": "python3-scipy", "yaml": "python3-y
           "matplotlib": "python3-matplotlib", "mcap": "python3-mcap", "tqdm": "python3-tqdm",
           "pytest": "python3-pytest", "hypothesis": "python3-hypothesis", "cvxpy": "python3-cvxpy",
           "casadi": "python3-casadi", "dask": "python3-dask", "numba": "python3-numba", "rosbags": "python3-rosbags",
-          "mcap_ros2": "python3-mcap-ros2-support"}
+          "mcap_ros2": "python3-mcap-ros2-support", "foxglove": "python3-foxglove-sdk",
+          "websockets": "python3-websockets"}
+# one package per external protocol (as mavros): the only place that imports its library
+PROTOCOL_PACKAGES = {"foxglove": "parafoil_foxglove"}
 
 
 def _imports(path):
@@ -93,3 +98,9 @@ def test_the_cores_import_only_ros_free_modules():
                 if f.endswith(".py"):
                     bad = _imports(os.path.join(dirpath, f)) & ros
                     assert not bad, (os.path.join(dirpath, f), bad)
+
+
+def test_each_protocol_library_is_imported_by_its_package_only():
+    for lib, owner in PROTOCOL_PACKAGES.items():
+        users = {pkg for pkg in PACKAGES for kind in ("run", "test") if lib in _package_imports(pkg, kind)}
+        assert users <= {owner}, (lib, users)

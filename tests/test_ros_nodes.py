@@ -53,7 +53,7 @@ def test_landing_through_ros_matches_ros_free_runner_and_records(ros_context, tm
     assert math.hypot(res["x_m"] - ref["touchdown_x_m"], res["y_m"] - ref["touchdown_y_m"]) <= 1.0
     assert res["held_steps"] == 0                       # lockstep: no command ever missed
     # one flight through ROS: within the default campaign's p95 miss (the 41 m of issue 14) and
-    # p95 touchdown heading error (47 deg, docs/results.md); a single seed cannot show a median
+    # p95 touchdown heading error (47 deg, docs/history.md); a single seed cannot show a median
     assert res["miss_m"] <= 41.0 and res["heading_error_deg"] <= 47.0, (res["miss_m"], res["heading_error_deg"])
     assert res["touchdown_vertical_mps"] < 4.0
     # the bag: complete, decodable by both independent readers
@@ -132,6 +132,7 @@ def test_wrong_parameter_rejected_at_start(pkg, exe, arg, msg):
     ("parafoil_guidance.node", "GuidanceNode", "parafoil_guidance/config/guidance.yaml"),
     ("parafoil_guidance.node", "EmNode", "parafoil_guidance/config/em.yaml"),
     ("parafoil_control.node", "ControlNode", "parafoil_control/config/control.yaml"),
+    ("parafoil_foxglove.node", "LiveNode", "parafoil_foxglove/config/live.yaml"),
 ])
 def test_node_defaults_equal_their_param_file(ros_context, module, cls, param_file):
     """A bare `ros2 run` and `--params-file config/...yaml` run the same node: every value in the
@@ -458,7 +459,7 @@ def test_a_flight_through_ros_keeps_out_of_a_zone_and_the_bag_shows_it(ros_conte
 def test_land_with_the_guidance_killed_and_restarted_records_the_restart(tmp_path):
     """Multi-process: the guidance node is SIGKILLed at t = 60 s and started again; the flight
     lands, the restart is in the bag (the plan counter starts again), both logs are kept. (The
-    x1 figure is in docs/results.md.)"""
+    x1 figure is in docs/history.md.)"""
     import json
     # x4 real time: a cold start of the new process (a fresh clone compiles its bytecode) must
     # fit in the flight left; at full speed it may not (the controller then homes, untested here)

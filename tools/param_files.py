@@ -7,6 +7,7 @@ import os
 from parafoil_common.core.settings import NONE_AS_NAN, described_fields
 from parafoil_control.core import ControllerGains
 from parafoil_control.node import ControlNodeSettings
+from parafoil_foxglove.node import LiveSettings
 from parafoil_guidance.core import EmSettings, ReplanSettings, ScpSettings
 from parafoil_guidance.node import GuidanceNodeSettings
 
@@ -23,6 +24,9 @@ FILES = {
         "control_node parameters: core.ControllerGains, node.ControlNodeSettings.",
         "parafoil_control", [("ControllerGains", ControllerGains, ""),
                              ("ControlNodeSettings", ControlNodeSettings, "")]),
+    "parafoil_foxglove/config/live.yaml": (
+        "live_node parameters (Foxglove live view): node.LiveSettings.",
+        "parafoil_live", [("LiveSettings", LiveSettings, "")]),
 }
 
 

@@ -249,7 +249,8 @@ def main(argv=None):
     print(f"land: {out}/ (bag/, summary.json, report.png, *.log); runs/latest -> {run_id}; replay with "
           f"`ros2 run parafoil_bringup replay {out}/bag`")
     print(json.dumps({k: summary.get(k) for k in ("miss_m", "heading_error_deg", "flight_time_s", "wall_time_s",
-                                                   "real_time_factor", "bag_size_bytes")}))
+                                                   "real_time_factor", "total_wall_time_s", "cpu_s",
+                                                   "bag_size_bytes")}))
     return 0 if ok else 1
 
 

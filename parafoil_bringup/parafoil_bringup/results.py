@@ -75,7 +75,7 @@ def last_json_line(text):
 
 def miss_percentiles(out_dir, guidance="scp"):
     """p1..p99 of a campaign's miss (m), from its runs.jsonl: where a single flight stands."""
-    from .core.campaign import RUNS_FILE, read_runs
+    from .core.run_log import RUNS_FILE, read_runs
     records, _ = read_runs(os.path.join(out_dir, RUNS_FILE))
     miss = np.array([r["miss_m"] for r in records if r.get("guidance") == guidance], dtype=float)
     miss = miss[np.isfinite(miss)]
@@ -92,13 +92,17 @@ def percentile_of(value, percentiles):
 
 def run_figure(fid, title, cmd):
     t0 = time.monotonic()
+    if "--out" in cmd:   # a campaign's directory is this page's: flown afresh, never resumed
+        import shutil
+        shutil.rmtree(os.path.join(ROOT, cmd[cmd.index("--out") + 1]), ignore_errors=True)
     print(f"results: {fid}: {shlex.join(cmd)}", file=sys.stderr, flush=True)
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     figures = last_json_line(proc.stdout)
     if figures is None:
         raise RuntimeError(f"{fid}: no JSON line (exit {proc.returncode}): {proc.stderr.strip()[-500:]}")
+    shown = ["python" if c == sys.executable else c for c in cmd]
     entry = {"title": title, "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d"),
-             "commit": commit(), "command": shlex.join(cmd), "wall_s": round(time.monotonic() - t0, 1),
+             "commit": commit(), "command": shlex.join(shown), "wall_s": round(time.monotonic() - t0, 1),
              "exit_code": proc.returncode, "figures": figures}
     if fid.startswith("campaign_"):
         out_dir = os.path.join(ROOT, cmd[cmd.index("--out") + 1])
@@ -135,10 +139,11 @@ def _kv_rows(fig, keys):
 
 RENDER_KEYS = {
     "land": ["miss_m", "heading_error_deg", "flight_time_s", "wall_time_s", "real_time_factor", "total_wall_time_s",
-             "bag_size_bytes"],
-    "bench_scp": ["per_iteration_ms_median", "cold_ms_median", "cold_ms_p99", "warm_ms_median", "iterations_median",
-                  "converged_fraction", "fresh_cold_ms_median", "naive_over_fast", "keep_out_clear_fraction"],
-    "bench_plant": ["compiled_real_time_factor", "python_real_time_factor", "speedup"],
+             "cpu_s", "bag_size_bytes"],
+    "bench_scp": ["cases", "per_iteration_ms_median", "cold_ms_median", "cold_ms_p99", "warm_ms_median",
+                  "iterations_median", "converged_fraction", "multi_start_fraction", "in_flight_warm_cost_ratio_median",
+                  "naive_over_fast_ratio", "keep_out_ms_median", "keep_out_stays_out", "fresh_process_cold_ms_median"],
+    "bench_plant": ["compiled_real_time_factor", "reference_real_time_factor", "speedup"],
 }
 
 
