@@ -9,6 +9,7 @@ stay responsive while it solves; only the newest navigation sample is kept.
 Every processed sample is acknowledged by a diagnostics message with the sample's stamp (the
 controller uses it to act on the newest plan in lockstep runs).
 """
+import collections
 import math
 import threading
 import time
@@ -88,7 +89,8 @@ class GuidanceNode(Node):
         self._vehicle_waited = False
         self.stamps = StampGate()          # no plan from a sample out of time order
         self._cv = threading.Condition()
-        self._pending = None
+        self._pending = collections.deque()   # samples not yet processed (see _work)
+        self._backlog = True                    # start-up: every sample in order, none dropped
         self._stop = False
         self.plans = 0
         self._worker = threading.Thread(target=self._work, name="scp", daemon=True)
@@ -195,21 +197,32 @@ class GuidanceNode(Node):
             self.guidance.last_error = f"navigation sample rejected: {self.stamps.reason}"
             return
         with self._cv:
-            self._pending = sample
+            self._pending.append(sample)
             self._cv.notify()
 
     def _work(self):
         while True:
             with self._cv:
-                while self._pending is None and not self._stop:
+                while not self._pending and not self._stop:
                     self._cv.wait(0.5)
                 if self._stop:
                     return
-                sample, self._pending = self._pending, None
+                # in flight only the newest sample is planned from (a late guidance never works on
+                # stale states); at start-up, while the first sample waits for the wind profile and
+                # the vehicle, the samples that arrive are processed in order once it is done, so
+                # the estimators see the whole flight whatever the start-up's wall time
+                if self._backlog:
+                    sample = self._pending.popleft()
+                else:
+                    sample = self._pending.pop()
+                    self._pending.clear()
             try:
                 self._process(sample)
             except Exception as e:  # never let a solver/numerics surprise kill the guidance thread
                 self.get_logger().error(f"guidance: replan failed: {type(e).__name__}: {e}")
+            with self._cv:
+                if self._backlog and not self._pending:
+                    self._backlog = False
 
     def _process(self, sample):
         t, pos = sample.t, sample.position_m
