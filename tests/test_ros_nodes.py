@@ -456,17 +456,13 @@ def test_a_flight_through_ros_keeps_out_of_a_zone_and_the_bag_shows_it(ros_conte
     assert np.hypot(*(flown - centre).T).min() >= radius
 
 
-def test_land_with_the_guidance_killed_and_restarted_records_the_restart(tmp_path):
+def test_land_with_the_guidance_killed_and_restarted_records_the_restart(restart_flight):
     """Multi-process: the guidance node is SIGKILLed at t = 60 s and started again; the flight
     lands, the restart is in the bag (the plan counter starts again), both logs are kept. (The
     x1 figure is in docs/history.md.)"""
     import json
-    # x4 real time: a cold start of the new process (a fresh clone compiles its bytecode) must
-    # fit in the flight left; at full speed it may not (the controller then homes, untested here)
-    r = _ros2("run", "parafoil_bringup", "land", "--kill-guidance-at", "60", "--rate-factor", "4", "--runs-dir",
-              str(tmp_path), timeout=300)
+    r, run_dir, _ = restart_flight
     assert "guidance killed at t=60" in r.stdout, r.stdout + r.stderr
-    (run_dir,) = [p for p in tmp_path.iterdir() if p.is_dir() and not p.is_symlink()]
     s = json.load(open(run_dir / "summary.json"))
     assert s["touchdown"] == "touchdown" and math.isfinite(s["miss_m"])
     assert len(s["guidance_restarts_at_s"]) == 1 and 60.0 <= s["guidance_restarts_at_s"][0] < s["flight_time_s"]
