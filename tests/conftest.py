@@ -44,10 +44,10 @@ def restart_flight(tmp_path_factory):
     port = _free_port()
     client = FoxgloveClient(f"ws://127.0.0.1:{port}", ["/parafoil/odom"])
     client.start()
-    # x4 real time: a cold start of the new process (a fresh clone compiles its bytecode) must
+    # x6 real time: a cold start of the new process (a fresh clone compiles its bytecode, ~3-5 s) must
     # fit in the flight left; at full speed it may not (the controller then homes, untested here)
     r = subprocess.run([sys.executable, os.path.join(root, "tools", "bin", "ros2"), "run", "parafoil_bringup", "land",
-                        "--kill-guidance-at", "60", "--rate-factor", "4", "--live", "--live-port", str(port),
+                        "--kill-guidance-at", "60", "--rate-factor", "6", "--live", "--live-port", str(port),
                         "--runs-dir", str(runs)], capture_output=True, text=True, timeout=300)
     client.join(timeout=40.0)
     (run_dir,) = [p for p in runs.iterdir() if p.is_dir() and not p.is_symlink()]
