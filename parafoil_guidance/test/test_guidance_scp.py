@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from parafoil_guidance.core import DescentModel, GuidanceProblem, ScpGuidance, ScpSettings, WindProfile
 from parafoil_guidance.core.cases import random_problem, replan_problem
@@ -46,11 +46,14 @@ def check_plan(problem, plan):
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(seed=st.integers(0, 2 ** 31 - 1))
+@example(seed=422)   # a multi-start plan (3 starts, 48 iterations in all): found by CI on 2026-12-25
 def test_random_problems_respect_constraints(seed):
     problem = random_problem(np.random.default_rng(seed))
     plan = PLANNER.solve(problem)
     check_plan(problem, plan)
-    assert plan.iterations <= 35
+    # the cap (35, the paper's bound) holds per SCP start; a multi-start plan reports the sum
+    assert plan.iterations <= PLANNER.settings.max_iterations * plan.starts
+    assert plan.starts <= 1 + PLANNER.settings.extra_starts
     # speed magnitude: the flown speed is v(z) exactly; ||u|| within eps_h is enforced in the
     # conic problem and checked in test_speed_slack_is_removed.
 
