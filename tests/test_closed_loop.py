@@ -6,6 +6,14 @@ import pytest
 from parafoil_bringup.core.closed_loop import Scenario, known_wind, run, truth_wind
 
 
+def _fly(scenarios):
+    """The flights on both cores, in order (each flight is independent and deterministic)."""
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+    with ProcessPoolExecutor(2, mp_context=get_context("fork")) as ex:
+        return list(ex.map(run, scenarios))
+
+
 def test_runner_survives_nan_navigation_sample():
     res = run(Scenario(seed=3, z_m=150.0, x_m=150.0, y_m=40.0, inject_nan_at_s=10.0))
     assert "nan_nav_injected" in res["flags"]
@@ -25,13 +33,13 @@ def test_fixed_seed_landings_within_the_targets():
     with the 4-DOF / 6-DOF mismatch, is not what limits the campaign; two seeds alone, as this
     test had, tested their release geometry)."""
     from parafoil_bringup.core.campaign import load_campaign, scenario
-    runs = [run(scenario(load_campaign(), seed, "scp")) for seed in range(20)]
+    runs = _fly([scenario(load_campaign(), seed, "scp") for seed in range(20)])
     assert np.median([r["miss_m"] for r in runs]) <= 15.0, [r["miss_m"] for r in runs]
     assert np.median([r["heading_error_deg"] for r in runs]) <= 10.0, [r["heading_error_deg"] for r in runs]
     assert not any(r["flags"] for r in runs)
     calm = load_campaign(overrides={"turbulence": "none", "nav_position_std_m": 0.0, "nav_velocity_std_mps": 0.0,
                                     "nav_heading_std_deg": 0.0, "nav_latency_s": 0.0})
-    calm_miss = [run(scenario(calm, seed, "scp"))["miss_m"] for seed in range(8)]
+    calm_miss = [r["miss_m"] for r in _fly([scenario(calm, seed, "scp") for seed in range(8)])]
     # the calm campaign (100 runs, docs/history.md): median 2.0 m, max 12.3 m
     assert np.median(calm_miss) <= 2.5 and max(calm_miss) <= 12.3, calm_miss
 
@@ -74,7 +82,7 @@ def test_perfect_wind_knowledge_plans_with_the_realized_wind():
     few: one realization moved the ratio from 0.4 to 1.0). The plant meets, at every control
     step, the wind the guidance holds for an altitude it passed within its last wind update."""
     from parafoil_bringup.core.campaign import load_campaign, scenario
-    forecast = [run(scenario(load_campaign(), s, "scp"))["miss_m"] for s in range(12)]
+    forecast = [r["miss_m"] for r in _fly([scenario(load_campaign(), s, "scp") for s in range(12)])]
     from parafoil_bringup.core import closed_loop
     given, gaps = [], []
     real = closed_loop.perfect_wind
