@@ -243,7 +243,9 @@ def main(argv=None):
     print(f"land: CPU s per process: {', '.join(f'{n} {c}' for n, c in cpu.items())}; "
           f"total wall {summary['total_wall_time_s']:.1f} s (start-up, flight, report)")
     from .results import campaign_context
-    context = campaign_context(summary["miss_m"]) if "miss_m" in summary and args.guidance == "scp" else None
+    # the default campaign flies the default vehicle with SCP: another vehicle or guidance has no peer there
+    context = (campaign_context(summary["miss_m"]) if "miss_m" in summary and args.guidance == "scp"
+               and not args.vehicle else None)
     if context:
         print(f"land: miss {context} (docs/results.md)")
     print(f"land: {out}/ (bag/, summary.json, report.png, *.log); runs/latest -> {run_id}; replay with "
