@@ -10,10 +10,9 @@ import os
 from dataclasses import dataclass
 
 from parafoil_common.core.settings import setting
-from parafoil_common.ros_interface import declare_settings, message_class, run_node
+from parafoil_common.ros_interface import declare_settings, discoverable_topics, matching_qos, message_class, run_node
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from .core.bag import BagWriter
 
@@ -37,25 +36,17 @@ class RecorderNode(Node):
         self.get_logger().info(f"recorder: writing {self.writer.dir}")
 
     def _discover(self):
-        for topic, types in self.get_topic_names_and_types():
-            if topic in self.subs or not types or topic.startswith("/rosout") or topic == "/parameter_events":
-                continue
-            type_name = types[0]
+        for topic, type_name in discoverable_topics(self, self.subs):
             try:
                 cls = message_class(type_name)
             except (ImportError, AttributeError, ValueError):
                 self.get_logger().warning(f"recorder: cannot import {type_name}; {topic} not recorded")
                 self.subs[topic] = None
                 continue
-            infos = self.get_publishers_info_by_topic(topic)
-            if not infos:
+            found = matching_qos(self, topic, depth=1000)
+            if found is None:
                 continue
-            qos = [i.qos_profile for i in infos]
-            latched = any(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in qos)
-            reliable = all(q.reliability == ReliabilityPolicy.RELIABLE for q in qos)
-            sub_qos = QoSProfile(depth=1000,
-                                 durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE,
-                                 reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT)
+            qos, sub_qos = found
             self.writer.add_topic(topic, type_name, qos)
             self.subs[topic] = self.create_subscription(cls, topic, lambda data, t=topic: self._on_msg(t, data),
                                                         sub_qos, raw=True)

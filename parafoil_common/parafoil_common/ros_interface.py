@@ -69,6 +69,29 @@ def message_class(type_name):
     return getattr(importlib.import_module(f"{pkg}.msg"), name)
 
 
+def discoverable_topics(node, known):
+    """(topic, type name) of the graph's topics not in `known`, /rosout and /parameter_events left
+    out: what a node that records or forwards every topic subscribes to next."""
+    for topic, types in node.get_topic_names_and_types():
+        if topic in known or not types or topic.startswith("/rosout") or topic == "/parameter_events":
+            continue
+        yield topic, types[0]
+
+
+def matching_qos(node, topic, depth):
+    """(the publishers' QoS profiles, a subscription QoS that receives from all of them: latched if
+    any publisher is, reliable only if all are), or None while the topic has no publisher."""
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    qos = [i.qos_profile for i in node.get_publishers_info_by_topic(topic)]
+    if not qos:
+        return None
+    latched = any(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in qos)
+    reliable = all(q.reliability == ReliabilityPolicy.RELIABLE for q in qos)
+    return qos, QoSProfile(depth=depth,
+                           durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE,
+                           reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT)
+
+
 def latched_qos():
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     return QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)

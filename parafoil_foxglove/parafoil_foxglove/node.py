@@ -14,14 +14,15 @@ from parafoil_common.ros_interface import (
     TOPIC,
     ParameterError,
     declare_settings,
+    discoverable_topics,
     latched_qos,
+    matching_qos,
     message_class,
     reliable_qos,
     run_node,
 )
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from .core.scene import ARROW, CYLINDER, SPHERE, flight_scene
 
@@ -72,13 +73,10 @@ class LiveNode(Node):
 
     # ------------------------------------------------------------------ forwarding
     def _discover(self):
-        for topic, types in self.get_topic_names_and_types():
-            if topic in self.channels or not types or topic.startswith("/rosout") or topic == "/parameter_events":
+        for topic, type_name in discoverable_topics(self, self.channels):
+            found = matching_qos(self, topic, depth=100)
+            if found is None:
                 continue
-            infos = self.get_publishers_info_by_topic(topic)
-            if not infos:
-                continue
-            type_name = types[0]
             try:
                 schema = self._foxglove.Schema(name=type_name, encoding="ros2msg",
                                                data=message_definition(type_name).encode())
@@ -89,14 +87,8 @@ class LiveNode(Node):
                 continue
             channel = self._foxglove.Channel(topic, schema=schema, message_encoding="cdr")
             self.channels[topic] = channel
-            qos = [i.qos_profile for i in infos]
-            latched = any(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in qos)
-            reliable = all(q.reliability == ReliabilityPolicy.RELIABLE for q in qos)
-            sub_qos = QoSProfile(depth=100,
-                                 durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE,
-                                 reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT)
             self.subs[topic] = self.create_subscription(cls, topic, lambda data, c=channel: self._forward(c, data),
-                                                        sub_qos, raw=True)
+                                                        found[1], raw=True)
 
     def _forward(self, channel, data):
         # log time = the ROS time of receipt (sim time on a simulated flight), as the recorder's
